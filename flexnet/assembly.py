@@ -1,0 +1,189 @@
+"""Global dynamic stiffness K(s) = T^T K_full(s) T and its factorization.
+
+One interface, :class:`System`, with a dense path (LAPACK Bunch-Kaufman
+LDL^T) for small models and a sparse one (SuperLU without off-diagonal
+pivoting on a bandwidth-reducing order) for large ones.  A factorization
+gives, at once, the inertia (negative eigenvalue count, Sylvester) and the
+determinant's sign and log-magnitude; both feed the root finder.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg.lapack as lapack
+import scipy.sparse as sp
+import scipy.sparse.csgraph as csgraph
+import scipy.sparse.linalg as spla
+
+DENSE_LIMIT = 400  # reduced DOFs up to which the dense path is used
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One factorization at ``w2 = omega**2`` (real).
+
+    ``count`` is the Wittrick-Williams J: the number of natural frequencies
+    strictly below omega.  ``sign``/``logabs`` describe the smooth function
+    F = det K * prod(member characteristic functions), whose zeros are
+    exactly the natural frequencies (with multiplicity).
+    """
+
+    w2: float
+    count: int
+    sign: float
+    logabs: float
+
+
+def _dense_inertia(a):
+    """(negatives, sign of det, log|det|) of a real symmetric matrix."""
+    n = a.shape[0]
+    if n == 0:
+        return 0, 1.0, 0.0
+    lu, piv, info = lapack.dsytrf(a, lower=1)
+    if info < 0:
+        raise ValueError("dsytrf failed")
+    neg, sign, logabs = 0, 1.0, 0.0
+    k = 0
+    while k < n:
+        if piv[k] > 0:
+            d = lu[k, k]
+            neg += d < 0
+            sign *= np.sign(d) if d != 0 else 0.0
+            logabs += np.log(abs(d)) if d != 0 else -np.inf
+            k += 1
+        else:
+            a11, a21, a22 = lu[k, k], lu[k + 1, k], lu[k + 1, k + 1]
+            det = a11 * a22 - a21 * a21
+            if det < 0:
+                neg += 1
+            elif a11 + a22 < 0:
+                neg += 2
+            sign *= np.sign(det)
+            logabs += np.log(abs(det)) if det != 0 else -np.inf
+            k += 2
+    return int(neg), float(sign), float(logabs)
+
+
+def _sparse_inertia(a):
+    n = a.shape[0]
+    if n == 0:
+        return 0, 1.0, 0.0
+    lu = spla.splu(sp.csc_matrix(a), permc_spec="NATURAL", diag_pivot_thresh=0.0,
+                   options={"SymmetricMode": True})
+    if not (np.array_equal(lu.perm_r, lu.perm_c) or np.array_equal(lu.perm_r, np.arange(n))):
+        raise ArithmeticError("sparse LDL^T pivoted off the diagonal; inertia not available")
+    d = lu.U.diagonal()
+    neg = int(np.sum(d < 0))
+    sign = float(np.prod(np.sign(d)))
+    logabs = float(np.sum(np.log(np.abs(d))))
+    return neg, sign, logabs
+
+
+class System:
+    """Reduced dynamic stiffness of a model under a set of constraints.
+
+    Parameters
+    ----------
+    model : flexnet.model.Model
+    T : scipy.sparse matrix
+        Map from independent DOFs to the model's full DOFs.
+    labels : list of (node, dof)
+        The DOF each independent coordinate belongs to.
+    """
+
+    def __init__(self, model, T, labels, dense=None):
+        self.model = model
+        self.labels = labels
+        self.n = T.shape[1]
+        self.dense = self.n <= DENSE_LIMIT if dense is None else dense
+        T = sp.csr_matrix(T)
+        if not self.dense and self.n:
+            # bandwidth-reducing order of the reduced DOFs
+            pattern = (T.T @ self._pattern(model) @ T).tocsr()
+            perm = csgraph.reverse_cuthill_mckee(pattern, symmetric_mode=True)
+            T = T[:, perm]
+            self.labels = [labels[i] for i in perm]
+        self.T = T
+        self.Td = T.toarray() if self.dense else None
+        self.factorizations = 0
+
+    @staticmethod
+    def _pattern(model):
+        rows, cols = [], []
+        for g in model.groups:
+            for d in g.dofs:
+                rows.append(np.repeat(d, len(d)))
+                cols.append(np.tile(d, len(d)))
+        if not rows:
+            return sp.csr_matrix((model.n_full, model.n_full))
+        r, c = np.concatenate(rows), np.concatenate(cols)
+        return sp.csr_matrix((np.ones(len(r)), (r, c)), shape=(model.n_full, model.n_full))
+
+    # -- K(s) ------------------------------------------------------------
+    def _full(self, w2):
+        mats = [(g.dofs, g.matrices(w2)) for g in self.model.groups]
+        dtype = np.result_type(float, *[m.dtype for _, m in mats]) if mats else float
+        nf = self.model.n_full
+        if self.dense:
+            k = np.zeros((nf, nf), dtype=dtype)
+            for dofs, m in mats:
+                idx = dofs[:, :, None], dofs[:, None, :]
+                np.add.at(k, idx, m)
+            return k
+        rows = np.concatenate([np.repeat(d, d.shape[1], axis=1).ravel() for d, _ in mats])
+        cols = np.concatenate([np.tile(d, (1, d.shape[1])).ravel() for d, _ in mats])
+        data = np.concatenate([m.ravel() for _, m in mats])
+        return sp.csr_matrix((data, (rows, cols)), shape=(nf, nf))
+
+    def matrix_w2(self, w2):
+        """Reduced K at ``w2 = -s**2`` (dense array or sparse matrix)."""
+        k = self._full(w2)
+        if self.dense:
+            return self.Td.T @ k @ self.Td
+        return (self.T.T @ k @ self.T).tocsc()
+
+    def matrix(self, s):
+        """Reduced dynamic stiffness K(s) at a complex Laplace variable ``s``."""
+        s = complex(s)
+        w2 = -s * s
+        if s.real == 0.0 or s.imag == 0.0:
+            w2 = w2.real  # on either axis K is real
+        return self.matrix_w2(w2)
+
+    # -- factorization ----------------------------------------------------
+    def sample(self, w2: float) -> Sample:
+        """Factorize K at real ``w2``: Wittrick-Williams count and det F."""
+        w2 = float(w2)
+        k = self.matrix_w2(w2)
+        if np.iscomplexobj(k):
+            k = k.real
+        self.factorizations += 1
+        if self.dense:
+            k = 0.5 * (k + k.T)
+            neg, sign, logabs = _dense_inertia(k)
+        else:
+            k = 0.5 * (k + k.T)
+            neg, sign, logabs = _sparse_inertia(k)
+        count = neg
+        for g in self.model.groups:
+            count += g.count(w2)
+            sg, la = g.char(w2)
+            sign *= float(np.real(sg))
+            logabs += la
+        return Sample(w2, int(count), float(sign), float(logabs))
+
+    def count(self, omega: float) -> int:
+        """Number of natural frequencies strictly below ``omega``."""
+        return self.sample(omega * omega).count
+
+    def solve(self, s, rhs):
+        """Solve K(s) x = rhs (reduced coordinates)."""
+        k = self.matrix(s)
+        if self.dense:
+            return np.linalg.solve(k, rhs)
+        return spla.spsolve(sp.csc_matrix(k), rhs)
+
+    def reduce(self, full_vector):
+        """Full-DOF load or sensor vector -> reduced coordinates (T^T v)."""
+        return self.T.T @ full_vector

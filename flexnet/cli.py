@@ -1,0 +1,141 @@
+"""Command line: ``flexnet analyze SPEC [--set NAME=VALUE] [--port P] [--count N] [--json]``.
+
+Thin: parse arguments, call the library, format.  Exit codes: 0 ok, 1 the
+analysis failed, 2 bad spec or usage.  Bad input never prints a traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+from . import __version__
+from .errors import AnalysisError, SpecError, UsageError
+
+
+def _overrides(pairs):
+    out = {}
+    for item in pairs or ():
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise UsageError(f"--set expects NAME=VALUE, got '{item}'")
+        try:
+            number = float(value)
+        except ValueError:
+            raise UsageError(f"--set {item}: '{value}' is not a number") from None
+        if not math.isfinite(number):
+            raise UsageError(f"--set {item}: the value must be finite")
+        if name in out:
+            raise UsageError(f"--set {name} is given twice")
+        out[name] = number
+    return out
+
+
+def _positive_int(text):
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {n}")
+    return n
+
+
+def _parser():
+    p = argparse.ArgumentParser(prog="flexnet", description=(
+        "Exact pole-zero models of flexible structures (Wie & Bryson's method for any "
+        "structure of beams, strings, beam-columns and rigid bodies)."))
+    p.add_argument("--version", action="version", version=f"flexnet {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    a = sub.add_parser("analyze", help="exact poles, zeros and natural frequencies of a port")
+    a.add_argument("spec", help="structure spec (YAML)")
+    a.add_argument("--set", action="append", metavar="NAME=VALUE", default=[],
+                   help="override a spec parameter (repeatable)")
+    a.add_argument("--port", help="port name (default: the spec's first)")
+    a.add_argument("--count", type=_positive_int, default=10,
+                   help="how many poles and how many zeros to report (default 10)")
+    a.add_argument("--json", action="store_true", help="print one JSON object")
+    return p
+
+
+def _fmt(x):
+    return "0" if x == 0 else f"{x:.12g}"
+
+
+def _table(res, model, args, seconds):
+    env = model.spec.env
+    lines = [f"{model.spec.name or model.file}: port '{res.port}'"]
+    params = ", ".join(f"{k} = {env[k]:g}" for k in model.spec.spec.parameters.parameters)
+    if params:
+        lines.append(f"parameters: {params}")
+    lines.append("")
+    lines.append(f"{'':>4}  {'pole omega':>20}  {'zero omega':>20}")
+    for i in range(max(len(res.poles), len(res.zeros))):
+        p = res.poles[i] if i < len(res.poles) else None
+        z = res.zeros[i] if i < len(res.zeros) else None
+
+        def cell(m):
+            if m is None:
+                return ""
+            return _fmt(m.omega) + (f" (x{m.multiplicity})" if m.multiplicity > 1 else "")
+        lines.append(f"{i + 1:>4}  {cell(p):>20}  {cell(z):>20}")
+    lines.append("")
+    lines.append("natural frequencies of the free structure:")
+    lines.append(f"{'':>4}  {'omega':>20}  {'mult':>4}  {'participation':>14}")
+    cancelled = {m.omega for m in res.cancelled}
+    for i, m in enumerate(res.natural_frequencies):
+        note = "  cancelled in G" if m.omega in cancelled else ""
+        lines.append(f"{i + 1:>4}  {_fmt(m.omega):>20}  {m.multiplicity:>4}  "
+                     f"{m.participation:>14.6g}{note}")
+    for w in res.warnings:
+        lines.append(f"warning: {w}")
+    lines.append("")
+    lines.append(f"{res.factorizations} factorizations, {res.factorizations_per_root:.2f} per root, "
+                 f"{seconds:.3f} s")
+    return "\n".join(lines)
+
+
+def _analyze(args):
+    import flexnet
+    overrides = _overrides(args.set)
+    t0 = time.perf_counter()
+    model = flexnet.load(args.spec, overrides)
+    res = flexnet.analyze(model, port=args.port, count=args.count)
+    seconds = time.perf_counter() - t0
+    if args.json:
+        out = res.as_dict()
+        out.update(spec=args.spec, name=model.spec.name,
+                   parameters={k: model.spec.env[k] for k in model.spec.spec.parameters.parameters},
+                   seconds=seconds)
+        print(json.dumps(out, indent=2))
+    else:
+        print(_table(res, model, args, seconds))
+    return 0
+
+
+def main(argv=None) -> int:
+    """Run the command line; returns the exit code."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse has printed its usage message
+        return int(exc.code or 0)
+    try:
+        return {"analyze": _analyze}[args.command](args)
+    except SpecError as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    except UsageError as exc:
+        parser.print_usage(sys.stderr)
+        print(f"flexnet: error: {exc}", file=sys.stderr)
+        return 2
+    except AnalysisError as exc:
+        print(f"flexnet: analysis failed: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("flexnet: interrupted", file=sys.stderr)
+        return 130

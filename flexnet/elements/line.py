@@ -1,0 +1,273 @@
+"""Machinery shared by two-node line members (beam, string, beam-column).
+
+A line member is a set of uncoupled *behaviours* (axial, torsion, bending in
+the local xy- and xz-planes, transverse string motion), each an exact
+dimensionless kernel (``rod``, ``bending``, ``axial_load``) scaled to the
+member.  Released end rotations are condensed out per behaviour; the
+Wittrick-Williams count and the characteristic function are corrected for
+the condensation (J0 of the released member = J0 + negative eigenvalues of
+the released block; its characteristic function gains det of that block).
+
+Local DOFs per end are ``u v w tx ty tz`` (index ``6*end + i``), local x
+along the member from ``nodes[0]`` (start) to ``nodes[1]`` (end).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from . import axial_load, bending, rod
+from .base import DOF_NAMES, Element, ElementError, Field, Group, rotation_matrix
+
+LOCAL_ROTATIONS = {"rx": 3, "ry": 4, "rz": 5}
+BALL = ("rx", "ry", "rz")
+RELEASE_WORDS = {"ball": BALL, "pin": BALL, "hinge": BALL}
+
+LINE_FIELDS = (
+    Field("nodes", "start and end node", kind="nodes", length=2),
+    Field("orientation", "vector in the local x-z plane (default global Z, or Y for members along Z)",
+          kind="vector", required=False),
+    Field("release", "moment-free ends: {start: ball, end: [rz]} (ball/pin/hinge = all rotations; "
+          "or local rotations rx, ry, rz)", kind="release", required=False),
+)
+
+
+@dataclass(frozen=True)
+class Behaviour:
+    """One uncoupled motion of a line member.
+
+    ``dofs`` are local DOF indices in kernel order; ``signs`` flip kernel
+    DOFs into local ones (bending in the xz-plane has theta_y = -dw/dx).
+    ``kernel(z, p) -> (matrix, count, (sign, logabs))`` is dimensionless;
+    ``stiffness`` (force per unit displacement at L = 1 scaling), ``zfac``
+    (z = w2 * zfac) and ``p`` are per member.  ``order`` is 2 (rod) or 4
+    (bending): rotations scale with L in bending.
+    """
+
+    name: str
+    dofs: tuple
+    signs: tuple
+    order: int
+    kernel: str
+
+
+BEHAVIOURS = {
+    "axial": Behaviour("axial", (0, 6), (1, 1), 2, "rod"),
+    "torsion": Behaviour("torsion", (3, 9), (1, 1), 2, "rod"),
+    "bend_z": Behaviour("bend_z", (1, 5, 7, 11), (1, 1, 1, 1), 4, "bending"),
+    "bend_y": Behaviour("bend_y", (2, 4, 8, 10), (1, -1, 1, -1), 4, "bending"),
+    "string_y": Behaviour("string_y", (1, 7), (1, 1), 2, "rod"),
+    "string_z": Behaviour("string_z", (2, 8), (1, 1), 2, "rod"),
+}
+
+
+def _rod_kernel(z, p):
+    d, o = rod.rod_stiffness(z)
+    k = np.stack([np.stack([d, o], -1), np.stack([o, d], -1)], -2)
+    return k
+
+
+def _bending_kernel(z, p):
+    if p is None or not np.any(p):
+        return bending.bending_stiffness(z)
+    return axial_load.beam_column_stiffness(z, p)
+
+
+def _char(kernel, z, p):
+    if kernel == "rod":
+        return rod.rod_char(z)
+    if p is None or not np.any(p):
+        return bending.bending_char(z)
+    return axial_load.beam_column_char(z, p)
+
+
+def _count(kernel, z, p):
+    if kernel == "rod":
+        return rod.rod_count(z)
+    if p is None or not np.any(p):
+        return bending.bending_count(z)
+    return axial_load.beam_column_count(z, p)
+
+
+KERNELS: dict[str, Callable] = {"rod": _rod_kernel, "bending": _bending_kernel}
+
+
+class LineElement(Element):
+    """Base of two-node members; subclasses define :meth:`behaviour_data`."""
+
+    @property
+    def nodes(self):
+        return tuple(self.values["nodes"])
+
+    def setup(self):
+        g = self.geometry
+        x1, x2 = (np.asarray(g.coords[n], float) for n in self.nodes)
+        self.length = float(np.linalg.norm(x2 - x1))
+        self.axis = (x2 - x1) / self.length
+        self.rotation = rotation_matrix(x1, x2, self.values.get("orientation"))
+        # local (12) <- global active (2 * n_active): local = lam @ global
+        full = np.zeros((6, len(DOF_NAMES)))
+        full[:3, :3] = self.rotation
+        full[3:, 3:] = self.rotation
+        sel = g.selector(DOF_NAMES)  # (6 global, n_active)
+        end = full @ sel                # (6 local, n_active)
+        na = len(g.active)
+        self.lam = np.zeros((12, 2 * na))
+        self.lam[:6, :na] = end
+        self.lam[6:, na:] = end
+        # what part of each local direction lies outside the active DOFs
+        self.leak = np.linalg.norm(full @ (np.eye(6) - sel @ sel.T), axis=1)
+        self.released = self._releases()
+        self.active_behaviours = self._select_behaviours()
+
+    def _releases(self) -> frozenset:
+        spec = self.values.get("release") or {}
+        out = set()
+        for end, what in spec.items():
+            base = 0 if end == "start" else 6
+            names = RELEASE_WORDS.get(what, what) if isinstance(what, str) else what
+            out.update(base + LOCAL_ROTATIONS[n] for n in names)
+        return frozenset(out)
+
+    def behaviour_data(self) -> dict:
+        """name -> (stiffness, zfac, p) for behaviours the member has.
+
+        stiffness: EA, GJ, EI or tension; zfac multiplies w2 to give the
+        kernel's z; p is the dimensionless axial load (bending) or None.
+        A value of ``None`` means the behaviour's property is missing.
+        """
+        raise NotImplementedError
+
+    def _select_behaviours(self):
+        chosen = {}
+        for name, data in self.behaviour_data().items():
+            b = BEHAVIOURS[name]
+            leaks = self.leak[[d % 6 for d in b.dofs]]
+            inside = leaks < 1e-9
+            if not inside.any():
+                continue  # the behaviour lies wholly in inactive DOFs
+            if not inside.all():
+                raise ElementError(
+                    f"member is not aligned with the active DOFs: its {name} motion "
+                    "mixes active and inactive directions")
+            if data is None:
+                raise MissingProperty(name)
+            if all(d in self.released for d in b.dofs) and data[1] == 0:
+                continue  # a massless motion between released ends carries nothing
+            chosen[name] = data
+        return chosen
+
+    def signature(self):
+        """Members with equal signatures are evaluated together."""
+        return (type(self), tuple(sorted(self.active_behaviours)), self.released)
+
+    @classmethod
+    def group(cls, elements):
+        return LineGroup(elements)
+
+
+class MissingProperty(ElementError):
+    """A behaviour is active but the member lacks its stiffness property."""
+
+    def __init__(self, behaviour):
+        self.behaviour = behaviour
+        super().__init__(behaviour)
+
+
+class LineGroup(Group):
+    """Vectorised evaluation of line members sharing one signature."""
+
+    def __init__(self, elements):
+        self.elements = elements
+        first = elements[0]
+        self.names = sorted(first.active_behaviours)
+        released = first.released
+        geo = first.geometry
+        self.dofs = np.array([np.concatenate([geo.dofs(n) for n in e.nodes]) for e in elements])
+        self.length = np.array([e.length for e in elements])
+        self.parts = []
+        kept_local = []
+        for name in self.names:
+            b = BEHAVIOURS[name]
+            data = np.array([e.active_behaviours[name][:2] for e in elements], float)
+            p = [e.active_behaviours[name][2] for e in elements]
+            p = None if all(v is None for v in p) else np.array([v or 0.0 for v in p])
+            keep = [i for i, d in enumerate(b.dofs) if d not in released]
+            drop = [i for i, d in enumerate(b.dofs) if d in released]
+            self.parts.append((b, data[:, 0], data[:, 1], p, keep, drop))
+            kept_local += [b.dofs[i] for i in keep]
+        self.kept_local = kept_local
+        lam = np.array([e.lam for e in elements])
+        self.lam = lam[:, kept_local, :]  # (n, t, d)
+
+    def _behaviour(self, part, w2):
+        """Dimensional (n, k, k) matrix of one behaviour and its released block."""
+        b, stiff, zfac, p, keep, drop = part
+        z = np.asarray(w2) * zfac
+        k = KERNELS[b.kernel](z, p)
+        L = self.length
+        if b.order == 4:
+            scale = np.stack([np.ones_like(L), L, np.ones_like(L), L], -1)
+            k = k * (stiff / L**3)[:, None, None] * scale[:, :, None] * scale[:, None, :]
+        else:
+            k = k * (stiff / L)[:, None, None]
+        sg = np.array(b.signs, float)
+        k = k * sg[:, None] * sg[None, :]
+        return k, keep, drop
+
+    def local_matrices(self, w2):
+        """(n, t, t) condensed local matrices on the kept local DOFs."""
+        blocks = []
+        for part in self.parts:
+            k, keep, drop = self._behaviour(part, w2)
+            kaa = k[:, keep][:, :, keep]
+            if drop:
+                kab = k[:, keep][:, :, drop]
+                kbb = k[:, drop][:, :, drop]
+                kaa = kaa - kab @ np.linalg.solve(kbb, np.swapaxes(kab, 1, 2))
+            blocks.append(kaa)
+        n = len(self.elements)
+        t = sum(b.shape[1] for b in blocks)
+        out = np.zeros((n, t, t), dtype=np.result_type(*blocks))
+        i = 0
+        for blk in blocks:
+            j = i + blk.shape[1]
+            out[:, i:j, i:j] = blk
+            i = j
+        return out
+
+    def matrices(self, w2):
+        k = self.local_matrices(w2)
+        return np.einsum("nti,ntu,nuj->nij", self.lam, k, self.lam)
+
+    def count(self, w2):
+        total = 0
+        for part in self.parts:
+            b, stiff, zfac, p, keep, drop = part
+            z = float(w2) * zfac
+            total += int(np.sum(_count(b.kernel, z, p)))
+            if drop:
+                k, _, _ = self._behaviour(part, w2)
+                kbb = k[:, drop][:, :, drop]
+                total += int(np.sum(np.linalg.eigvalsh(kbb) < 0))
+        return total
+
+    def char(self, w2):
+        sign, logabs = 1.0, 0.0
+        for part in self.parts:
+            b, stiff, zfac, p, keep, drop = part
+            z = np.asarray(w2) * zfac
+            sg, la = _char(b.kernel, z, p)
+            sign = sign * np.prod(sg)
+            logabs += float(np.sum(la))
+            if drop:
+                k, _, _ = self._behaviour(part, w2)
+                det = np.linalg.det(k[:, drop][:, :, drop])
+                sign = sign * np.prod(det / np.abs(det))
+                logabs += float(np.sum(np.log(np.abs(det))))
+        return sign, logabs
+
+    def touched(self):
+        return np.einsum("nti,ntj->nij", self.lam, self.lam)

@@ -1,0 +1,306 @@
+"""The built structure: graph, elements, DOF numbering, constraints, ports.
+
+Every node has the spec's active DOFs (a subset of ux uy uz rx ry rz).  All
+constraints (supports, nodes attached to rigid bodies, DOF directions that no
+element gives stiffness or inertia to, and a port's sensor for the zeros) are
+one mechanism: a sparse map ``T`` from independent to full DOFs,
+``u_full = T q``, so the reduced dynamic stiffness is ``T^T K(s) T``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import networkx as nx
+import numpy as np
+import scipy.sparse as sp
+
+from .elements import REGISTRY
+from .elements.base import DOF_NAMES, ElementError, Geometry
+from .elements.line import LineElement, MissingProperty
+from .errors import SpecError
+
+_GROUND = object()  # stands for the ground in the connectivity graph
+_NEEDS = {"axial": "EA", "torsion": "GJ", "bend_z": "EIz (or EI)", "bend_y": "EIy (or EI)"}
+
+
+@dataclass(frozen=True)
+class Port:
+    """Actuator and sensor of a transfer function, as full-DOF vectors.
+
+    ``G(s) = sensor . u`` for a unit actuator input, ``u = K(s)^-1 actuator``.
+    """
+
+    name: str
+    actuator: np.ndarray
+    sensor: np.ndarray
+
+    @property
+    def colocated(self) -> bool:
+        return bool(np.allclose(self.actuator, self.sensor, rtol=0, atol=1e-14))
+
+
+def _error(where, message):
+    if where is not None and hasattr(where, "error"):
+        return where.error(message)
+    return SpecError(message)
+
+
+def _eliminate(T, labels, rows):
+    """Impose ``g . q = 0`` for each row g (over T's columns) by elimination.
+
+    Returns the new T (sparse) and column labels.  The pivot of each row is
+    its largest coefficient, which keeps the map well conditioned.
+    """
+    T = sp.csc_matrix(T)
+    labels = list(labels)
+    rows = [np.asarray(r, float) for r in rows]
+    while rows:
+        g = rows.pop(0)
+        scale = np.abs(g).max() if g.size else 0.0
+        if scale == 0.0:
+            continue
+        j = int(np.argmax(np.abs(g)))
+        keep = np.array([i for i in range(len(g)) if i != j], dtype=int)
+        coef = -g[keep] / g[j]
+        coef[np.abs(coef) < 1e-15] = 0.0
+        E = sp.lil_matrix((len(g), len(keep)))
+        E[keep, np.arange(len(keep))] = 1.0
+        E[j, :] = coef
+        E = sp.csc_matrix(E)
+        T = T @ E
+        labels = [labels[i] for i in keep]
+        rows = [r @ E for r in rows]
+    T.eliminate_zeros()
+    return sp.csc_matrix(T), labels
+
+
+class Model:
+    """A structure ready for analysis, built from a resolved spec.
+
+    Parameters
+    ----------
+    spec : flexnet.spec.ResolvedSpec
+        Nodes, elements, supports and ports with all values evaluated.
+    """
+
+    def __init__(self, spec):
+        self.spec = spec
+        self.file = spec.file
+        self.active = tuple(spec.active)
+        self.node_names = tuple(spec.nodes)
+        self.coords = {n: np.asarray(x, float) for n, x in spec.nodes.items()}
+        index = {n: i for i, n in enumerate(self.node_names)}
+        self.geometry = Geometry(self.coords, self.active, index)
+        self.n_full = len(self.node_names) * len(self.active)
+        self.elements = self._build_elements()
+        self.graph = self._build_graph()
+        self.groups = self._build_groups()
+        T, labels, self.slaves = self._link_map()
+        T, labels = self._apply_supports(T, labels)
+        rows = self._untouched_rows(T, labels)
+        self.untouched = [T @ r for r in rows]  # full-DOF directions nothing resists
+        self.T, self.labels = _eliminate(T, labels, rows)
+        self.ports = {p.name: self._build_port(p) for p in spec.ports}
+
+    # -- elements and graph -------------------------------------------------
+    def _make(self, e, values):
+        cls = REGISTRY[e.kind]
+        try:
+            return cls(e.name, values, self.geometry, e.pos)
+        except MissingProperty as exc:
+            raise _error(e.pos, f"{e.kind} '{e.name}' needs {_NEEDS.get(exc.behaviour, exc.behaviour)}: "
+                         f"its {exc.behaviour} motion is active (dofs: {', '.join(self.active)})") from None
+        except ElementError as exc:
+            raise _error(e.pos, f"{e.kind} '{e.name}': {exc}") from None
+
+    def _build_elements(self):
+        elements = []
+        later = []
+        for e in self.spec.elements:
+            if e.kind == "rigid_body":
+                later.append(e)
+                continue
+            if issubclass(REGISTRY[e.kind], LineElement):
+                a, b = e.values["nodes"]
+                length = np.linalg.norm(self.coords[a] - self.coords[b])
+                size = max(1.0, max(np.abs(x).max() for x in self.coords.values()))
+                if length <= 1e-12 * size:
+                    raise _error(e.field_pos.get("nodes", e.pos),
+                                 f"{e.kind} '{e.name}' has zero length (nodes '{a}' and '{b}' coincide)")
+            elements.append(self._make(e, e.values))
+        forces = {}
+        for el in elements:
+            for node, f in el.end_forces().items():
+                forces[node] = forces.get(node, 0.0) + f
+        for e in later:
+            attached = e.values.get("attach") or ()
+            values = dict(e.values)
+            values["_preloads"] = {n: forces[n] for n in attached if n in forces}
+            elements.append(self._make(e, values))
+        return elements
+
+    def _build_graph(self):
+        """Nodes joined by elements; supports and one-node springs join the ground."""
+        g = nx.MultiGraph()
+        g.add_nodes_from(self.node_names)
+        used = set()
+        for el in self.elements:
+            ns = list(el.nodes) + list(getattr(el, "attached", ()))
+            used.update(ns)
+            for other in ns[1:]:
+                g.add_edge(ns[0], other, element=el.name)
+            if el.kind in ("spring", "rotational_spring") and len(el.nodes) == 1:
+                g.add_edge(el.nodes[0], _GROUND, element=el.name)
+        for n in self.node_names:
+            if n not in used:
+                raise _error(self.spec.node_pos.get(n), f"node '{n}' is not connected to any element")
+        for n, dofs in self.spec.supports.items():
+            if dofs:
+                g.add_edge(n, _GROUND, element="support")
+        parts = sorted(nx.connected_components(g), key=len, reverse=True)
+        if len(parts) > 1:
+            stray = sorted(parts[1] - {_GROUND})
+            main = sorted(parts[0] - {_GROUND})
+            raise _error(self.spec.node_pos.get(stray[0]),
+                         f"the structure is disconnected: node(s) {', '.join(stray)} are not "
+                         f"connected to node '{main[0]}' (by elements or through supports)")
+        if _GROUND in g:
+            g.remove_node(_GROUND)
+        return g
+
+    def _build_groups(self):
+        by_sig = {}
+        for el in self.elements:
+            sig = el.signature() if hasattr(el, "signature") else type(el)
+            by_sig.setdefault(sig, []).append(el)
+        return [els[0].group(els) for els in by_sig.values()]
+
+    # -- constraints -------------------------------------------------------
+    def _dof(self, node, name):
+        return self.geometry.index[node] * len(self.active) + self.active.index(name)
+
+    def _link_map(self):
+        """T for nodes attached to rigid bodies: slave DOFs follow their master."""
+        owner = {}
+        bodies = [el for el in self.elements if el.kind == "rigid_body"]
+        masters = {el.nodes[0]: el for el in bodies}
+        for el in bodies:
+            for n in el.attached:
+                if n in owner:
+                    raise _error(el.where, f"node '{n}' is attached to two rigid bodies "
+                                           f"('{owner[n].name}' and '{el.name}')")
+                if n in masters:
+                    raise _error(el.where, f"node '{n}' is the reference node of rigid body "
+                                           f"'{masters[n].name}' and cannot be attached to '{el.name}'")
+                if n == el.nodes[0]:
+                    raise _error(el.where, f"rigid body '{el.name}' lists its own node '{n}' in attach")
+                owner[n] = el
+        slave_rows = {}
+        for n, body in owner.items():
+            c = body.nodes[0]
+            r = self.coords[n] - self.coords[c]
+            # u_a = u_c + theta x r ; theta_a = theta_c
+            cross = {"ux": {"ux": 1.0, "ry": r[2], "rz": -r[1]},
+                     "uy": {"uy": 1.0, "rz": r[0], "rx": -r[2]},
+                     "uz": {"uz": 1.0, "rx": r[1], "ry": -r[0]},
+                     "rx": {"rx": 1.0}, "ry": {"ry": 1.0}, "rz": {"rz": 1.0}}
+            for name in self.active:
+                slave_rows[self._dof(n, name)] = {
+                    self._dof(c, m): v for m, v in cross[name].items() if m in self.active and v != 0.0}
+        free = [i for i in range(self.n_full) if i not in slave_rows]
+        col = {i: k for k, i in enumerate(free)}
+        T = sp.lil_matrix((self.n_full, len(free)))
+        for i in free:
+            T[i, col[i]] = 1.0
+        for i, terms in slave_rows.items():
+            for m, v in terms.items():
+                T[i, col[m]] = v
+        labels = [(self.node_names[i // len(self.active)], self.active[i % len(self.active)])
+                  for i in free]
+        return sp.csc_matrix(T), labels, owner
+
+    def _apply_supports(self, T, labels):
+        rows = []
+        for node, dofs in self.spec.supports.items():
+            for name in dofs:
+                rows.append(T[self._dof(node, name)].toarray().ravel())
+        return _eliminate(T, labels, rows)
+
+    def _untouched_rows(self, T, labels):
+        """Constraint rows for reduced directions with neither stiffness nor inertia."""
+        n = T.shape[1]
+        if n == 0:
+            return []
+        touch = sp.lil_matrix((self.n_full, self.n_full))
+        for g in self.groups:
+            t = g.touched()
+            for e in range(len(g.dofs)):
+                d = g.dofs[e]
+                touch[np.ix_(d, d)] = touch[np.ix_(d, d)].toarray() + t[e]
+        red = (T.T @ sp.csr_matrix(touch) @ T).toarray()
+        by_node = {}
+        for k, (node, _) in enumerate(labels):
+            by_node.setdefault(node, []).append(k)
+        rows = []
+        for node, cols in by_node.items():
+            block = red[np.ix_(cols, cols)]
+            w, v = np.linalg.eigh(block)
+            top = max(w.max(), 0.0)
+            for i in np.nonzero(w <= 1e-10 * top if top > 0 else w <= np.inf)[0]:
+                row = np.zeros(n)
+                row[cols] = v[:, i]
+                rows.append(row)
+        return rows
+
+    # -- ports -------------------------------------------------------------
+    def _vector(self, terms, where):
+        vec = np.zeros(self.n_full)
+        for node, six, weight in terms:
+            six = np.asarray(six, float)
+            for k, name in enumerate(DOF_NAMES):
+                if six[k] == 0.0:
+                    continue
+                if name not in self.active:
+                    raise _error(where, f"port acts on {name} at node '{node}', which is not an "
+                                        f"active DOF (dofs: {', '.join(self.active)})")
+                vec[self._dof(node, name)] += weight * six[k]
+        return vec
+
+    def _build_port(self, p):
+        b = self._vector(p.actuator, p.pos)
+        c = self._vector(p.sensor, p.pos)
+        for vec, what in ((b, "actuator"), (c, "sensor")):
+            if np.linalg.norm(self.T.T @ vec) <= 1e-12 * np.linalg.norm(vec):
+                raise _error(p.pos, f"port '{p.name}': its {what} acts only on constrained DOFs")
+            for u in self.untouched:
+                if abs(u @ vec) > 1e-9 * np.linalg.norm(vec) * np.linalg.norm(u):
+                    raise _error(p.pos, f"port '{p.name}': its {what} acts along a direction that "
+                                        "no element resists (e.g. a rotation about a torsion-free "
+                                        "member's axis, or at a ball joint); give its axis exactly")
+        return Port(p.name, b, c)
+
+    def port(self, name=None) -> Port:
+        """The named port (default: the spec's first)."""
+        if not self.ports:
+            raise SpecError("the spec defines no ports", self.file)
+        if name is None:
+            return next(iter(self.ports.values()))
+        try:
+            return self.ports[name]
+        except KeyError:
+            from .errors import UsageError
+            raise UsageError(f"unknown port '{name}'; the spec defines: {', '.join(self.ports)}") from None
+
+    # -- systems -----------------------------------------------------------
+    def system(self, constrain=None):
+        """The dynamic-stiffness system, free or with ``constrain`` (a Port) held.
+
+        Holding a port's sensor coordinate at zero gives the system whose
+        natural frequencies are the port's (colocated) zeros.
+        """
+        from .assembly import System
+        if constrain is None:
+            return System(self, self.T, self.labels)
+        row = self.T.T @ constrain.sensor
+        T, labels = _eliminate(self.T, self.labels, [row])
+        return System(self, T, labels)

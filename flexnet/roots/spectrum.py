@@ -1,0 +1,204 @@
+"""Natural frequencies of a dynamic-stiffness system, none missed.
+
+Wittrick-Williams: J(omega) = sum of member clamped counts + negative
+eigenvalues of K(omega) is the number of natural frequencies below omega.
+Counting isolates every root with its multiplicity; each isolated root (or
+cluster of k) is refined by Brent's method on g = sign * |F|^(1/k), where F
+is the determinant times the members' characteristic functions (smooth, its
+zeros exactly the natural frequencies) and the sign comes from the count,
+not from F.  Every function evaluation is one factorization and also a
+count, so a trial point that falls between two roots of a cluster splits it.
+"""
+from __future__ import annotations
+
+import bisect
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..errors import AnalysisError
+
+RTOL = 1e-13  # relative width of the final bracket of each root
+
+
+@dataclass(frozen=True)
+class Root:
+    """A natural frequency ``omega`` (rad/s or spec units) of multiplicity m.
+
+    ``lo`` and ``hi`` bracket it: the count proves exactly ``multiplicity``
+    roots in (lo, hi].
+    """
+
+    omega: float
+    multiplicity: int
+    lo: float
+    hi: float
+
+
+class _Split(Exception):
+    def __init__(self, sample_omega):
+        self.omega = sample_omega
+
+
+class Spectrum:
+    """Lazily computed, complete list of a system's natural frequencies.
+
+    Parameters
+    ----------
+    system : flexnet.assembly.System
+    omega_ref : float, optional
+        Frequency scale of the structure (default: from its stiffness and
+        mass diagonals); modes below 1e-6 * omega_ref count as rigid.
+    """
+
+    def __init__(self, system, omega_ref=None, rtol=RTOL):
+        self.system = system
+        self.rtol = rtol
+        self.omega_ref = omega_ref or reference_frequency(system)
+        self.floor = 1e-6 * self.omega_ref
+        self._samples = {}
+        below = self._sample(-self.floor)
+        if below.count > 0:
+            raise AnalysisError(
+                f"the structure is unstable under its preloads: {below.count} mode(s) with "
+                "omega^2 < 0 (a load at or above buckling)")
+        self.unstable = below.count
+        self.rigid = self._sample(self.floor).count
+        self.roots: list[Root] = [Root(0.0, self.rigid, 0.0, self.floor)] if self.rigid else []
+        self._done = self.floor  # all roots below this are in self.roots
+
+    # -- sampling ---------------------------------------------------------
+    def _sample(self, omega):
+        """Sample at omega (negative omega means w2 = -omega**2)."""
+        s = self._samples.get(omega)
+        if s is None:
+            w2 = omega * omega if omega >= 0 else -omega * omega
+            s = self.system.sample(w2)
+            self._samples[omega] = s
+        return s
+
+    def count(self, omega):
+        """Number of natural frequencies strictly below ``omega``."""
+        return self._sample(omega).count
+
+    @property
+    def factorizations(self):
+        return self.system.factorizations
+
+    # -- queries ----------------------------------------------------------
+    def first(self, n):
+        """The lowest ``n`` natural frequencies (counting multiplicity)."""
+        hi = max(self._done, self.omega_ref)
+        while self.count(hi) < n:
+            hi *= 2.0
+            if hi > 1e12 * self.omega_ref:
+                raise AnalysisError("could not bracket the requested number of roots")
+        self._extend(hi)
+        out, total = [], 0
+        for r in self.roots:
+            if total >= n:
+                break
+            out.append(r)
+            total += r.multiplicity
+        return out
+
+    def up_to(self, omega_max):
+        """All natural frequencies <= omega_max."""
+        self._extend(omega_max * (1 + 4 * self.rtol))
+        return [r for r in self.roots if r.omega <= omega_max]
+
+    # -- isolation and refinement ------------------------------------------
+    def _extend(self, hi):
+        if hi <= self._done:
+            return
+        lo = self._done
+        if self.count(hi) > self.count(lo):
+            for root in self._solve(lo, hi):
+                self.roots.append(root)
+        self._done = hi
+
+    def _solve(self, lo, hi):
+        """Roots in (lo, hi], in ascending order."""
+        stack = [(lo, hi)]
+        found = []
+        while stack:
+            a, b = stack.pop()
+            ja, jb = self.count(a), self.count(b)
+            k = jb - ja
+            if k == 0:
+                continue
+            try:
+                x, left, right = self._refine(a, b, ja, jb)
+            except _Split as split:
+                c = split.omega
+                stack.append((a, c))
+                stack.append((c, b))
+                continue
+            width = max(self.rtol * x, 1e-300)
+            if right - left > 2.5 * width:
+                # close the bracket tightly around x so the count certifies it
+                left, right = max(left, x - width), min(right, x + width)
+            jl, jr = self.count(left), self.count(right)
+            if jl > ja:
+                stack.append((a, left))
+            if jr < jb:
+                stack.append((right, b))
+            if jr > jl:
+                found.append(Root(0.5 * (left + right), jr - jl, left, right))
+        found.sort(key=lambda r: r.omega)
+        return found
+
+    def _refine(self, a, b, ja, jb):
+        """Refine the k = jb - ja roots in (a, b]: (estimate, lo, hi) with
+        count(lo) == ja and count(hi) == jb, or raise _Split."""
+        k = jb - ja
+        ref = 0.5 * (self._sample(a).logabs + self._sample(b).logabs)
+        if not np.isfinite(ref):
+            ref = 0.0
+        bracket = [a, b]
+
+        def g(x):
+            s = self._sample(x)
+            if ja < s.count < jb:
+                raise _Split(x)
+            if s.count <= ja:
+                bracket[0] = max(bracket[0], x)
+            else:
+                bracket[1] = min(bracket[1], x)
+            mag = np.exp(np.clip((s.logabs - ref) / k, -700.0, 700.0))
+            if not np.isfinite(mag):
+                mag = 1e300
+            return mag if s.count <= ja else -mag
+
+        if b - a > self.rtol * b:
+            try:
+                brentq(g, a, b, xtol=1e-300, rtol=max(self.rtol, 4.5e-16), maxiter=300)
+            except RuntimeError:
+                pass
+            while bracket[1] - bracket[0] > 2.5 * self.rtol * bracket[1]:
+                g(0.5 * (bracket[0] + bracket[1]))  # bisection fallback
+        lo, hi = bracket
+        return 0.5 * (lo + hi), lo, hi
+
+
+def reference_frequency(system) -> float:
+    """A frequency scale: median over DOFs of sqrt(K_ii / M_ii) at s = 0."""
+    if system.n == 0:
+        return _element_scale(system.model)
+    k0 = system.matrix_w2(0.0)
+    h = 1e-30
+    m0 = -np.imag(system.matrix_w2(1j * h)) / h
+    if not system.dense:
+        k0, m0 = k0.diagonal(), m0.diagonal()
+    else:
+        k0, m0 = np.diag(k0), np.diag(m0)
+    ok = (m0 > 0) & (k0 > 0)
+    if not ok.any():
+        return _element_scale(system.model)
+    return float(np.sqrt(np.median(k0[ok] / m0[ok])))
+
+
+def _element_scale(model) -> float:
+    """Fallback scale when no DOF has both stiffness and mass: 1 rad/s."""
+    return 1.0
