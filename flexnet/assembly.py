@@ -159,6 +159,9 @@ class System:
         if np.iscomplexobj(k):
             k = k.real
         self.factorizations += 1
+        data = k if self.dense else k.data
+        if not np.all(np.isfinite(data)):
+            raise ArithmeticError("K is not finite here (a member pole)")
         if self.dense:
             k = 0.5 * (k + k.T)
             neg, sign, logabs = _dense_inertia(k)

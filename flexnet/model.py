@@ -171,7 +171,7 @@ class Model:
     def _build_groups(self):
         by_sig = {}
         for el in self.elements:
-            sig = el.signature() if hasattr(el, "signature") else type(el)
+            sig = el.signature() if hasattr(el, "signature") else (type(el), len(el.nodes))
             by_sig.setdefault(sig, []).append(el)
         return [els[0].group(els) for els in by_sig.values()]
 

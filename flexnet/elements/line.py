@@ -223,7 +223,7 @@ class LineGroup(Group):
         for part in self.parts:
             k, keep, drop = self._behaviour(part, w2)
             kaa = k[:, keep][:, :, keep]
-            if drop:
+            if drop and keep:
                 kab = k[:, keep][:, :, drop]
                 kbb = k[:, drop][:, :, drop]
                 kaa = kaa - kab @ np.linalg.solve(kbb, np.swapaxes(kab, 1, 2))
@@ -248,7 +248,11 @@ class LineGroup(Group):
             b, stiff, zfac, p, keep, drop = part
             z = float(w2) * zfac
             total += int(np.sum(_count(b.kernel, z, p)))
-            if drop:
+            if self._free_rod(part):
+                # free-free rod: its frequencies n*pi coincide with the clamped
+                # ones, plus the rigid mode at 0 (below any omega > 0)
+                total += len(zfac) if w2 > 0 else 0
+            elif drop:
                 k, _, _ = self._behaviour(part, w2)
                 kbb = k[:, drop][:, :, drop]
                 total += int(np.sum(np.linalg.eigvalsh(kbb) < 0))
@@ -262,12 +266,23 @@ class LineGroup(Group):
             sg, la = _char(b.kernel, z, p)
             sign = sign * np.prod(sg)
             logabs += float(np.sum(la))
-            if drop:
+            if self._free_rod(part):
+                # det of the free-free block is -(mu * stiffness / L)^2 exactly;
+                # computed from the entries it would cancel near the poles
+                z = np.broadcast_to(z, zfac.shape)
+                sign = sign * np.prod(-np.sign(z) if np.isrealobj(z) else -z / np.abs(z))
+                logabs += float(np.sum(np.log(np.abs(z)) + 2 * np.log(stiff / self.length)))
+            elif drop:
                 k, _, _ = self._behaviour(part, w2)
                 det = np.linalg.det(k[:, drop][:, :, drop])
                 sign = sign * np.prod(det / np.abs(det))
                 logabs += float(np.sum(np.log(np.abs(det))))
         return sign, logabs
+
+    @staticmethod
+    def _free_rod(part):
+        b, _, _, _, keep, _ = part
+        return b.kernel == "rod" and not keep
 
     def touched(self):
         return np.einsum("nti,ntj->nij", self.lam, self.lam)

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .special import (finish, horner, prepare, real_only, scaled_trig, sign_logabs,
-                      taylor, to_float, z_series)
+from .special import (finish, horner, prepare, real_only, refined_sqrt, scaled_trig,
+                      sign_logabs, taylor, to_float, z_series)
 
 __all__ = ["rod_stiffness", "rod_char", "rod_count", "rod_transfer"]
 
@@ -31,6 +31,17 @@ _SINC = to_float(z_series(taylor("sin", 2 * _NT + 2), 1, 2, _NT))
 def _small(z):
     """Mask of the series region (a magnitude test only chooses the branch)."""
     return np.abs(z) < _Z_SERIES
+
+
+def _scaled(z):
+    """mu and cos mu, sin mu times exp(-|Im mu|) (no overflow), exp(-|Im mu|).
+
+    The argument error of the rounded root (|mu| eps, dominant near the poles
+    at large |mu|) is removed to first order with the refined root.
+    """
+    mu, dmu = refined_sqrt(z)
+    c, s, eb = scaled_trig(mu)
+    return mu, c - dmu * s, s + dmu * c, eb
 
 
 def rod_stiffness(z):
@@ -59,9 +70,7 @@ def rod_stiffness(z):
         d[small] = horner(_COS, zs) / sinc
         o[small] = -1.0 / sinc
         big = ~small
-        mu = np.sqrt(zf[big])
-        # scaled by exp(-|Im mu|): np.sin(1 + 1000j) would overflow
-        c, s, eb = scaled_trig(mu)
+        mu, c, s, eb = _scaled(zf[big])
         d[big] = mu * c / s
         o[big] = -mu * eb / s
     return finish(d, shape, is_real), finish(o, shape, is_real)
@@ -91,9 +100,8 @@ def rod_char(z):
     logabs = np.empty(zf.shape)
     v = horner(_SINC, zf[small])
     sign[small], logabs[small] = sign_logabs(v, is_real)
-    mu = np.sqrt(zf[~small])
     with np.errstate(under="ignore"):
-        _, s, _ = scaled_trig(mu)
+        mu, _, s, _ = _scaled(zf[~small])
     sg, la = sign_logabs(s / mu, is_real)
     sign[~small] = sg
     logabs[~small] = la + np.abs(mu.imag)
@@ -115,9 +123,10 @@ def rod_count(z):
         ``floor(mu / pi)`` rounds the other way.
     """
     z = real_only(z)
-    mu = np.sqrt(np.maximum(z, 0.0))
+    mu, dmu = refined_sqrt(np.maximum(z, 0.0) + 0j)
+    mu, dmu = mu.real, dmu.real
     j = np.floor(mu / np.pi)
-    sg = np.sign(np.sin(mu))
+    sg = np.sign(np.sin(mu) + dmu * np.cos(mu))
     alt = np.where(j % 2 == 0, 1.0, -1.0)
     count = j - (alt * sg <= 0)
     return np.where(z > 0, count, 0).astype(int)
@@ -146,9 +155,10 @@ def rod_transfer(z):
     sc = np.empty_like(zf)
     c[small] = horner(_COS, zf[small])
     sc[small] = horner(_SINC, zf[small])
-    mu = np.sqrt(zf[~small])
-    c[~small] = np.cos(mu)
-    sc[~small] = np.sin(mu) / mu
+    mu, dmu = refined_sqrt(zf[~small])
+    cm, sm = np.cos(mu), np.sin(mu)
+    c[~small] = cm - dmu * sm
+    sc[~small] = (sm + dmu * cm) / mu
     t = np.empty(zf.shape + (2, 2), dtype=complex)
     t[:, 0, 0] = c
     t[:, 0, 1] = sc

@@ -26,9 +26,9 @@ from math import factorial
 import numpy as np
 
 __all__ = [
-    "prepare", "finish", "horner", "taylor", "mul_series", "z_series", "to_float",
-    "fourth_root", "scaled_trig", "scaled_hyp", "cosh_sinhc_sq",
-    "sign_logabs", "solve_small", "real_only",
+    "prepare", "finish", "real_only", "horner", "taylor", "mul_series", "z_series",
+    "to_float", "fourth_root", "sqrt_residual", "refined_sqrt", "refined_fourth_root",
+    "scaled_trig", "scaled_hyp", "cosh_sinhc_sq", "sign_logabs", "solve_small",
 ]
 
 
@@ -70,7 +70,7 @@ def finish(out, shape, is_real):
     out = np.asarray(out)
     out = out.reshape(shape + out.shape[1:])
     if is_real:
-        return np.ascontiguousarray(out.real)
+        return np.array(out.real)  # copy; also keeps 0-d results 0-d
     return out
 
 
@@ -169,6 +169,73 @@ def fourth_root(z):
     rather than ``z**0.25``.
     """
     return np.sqrt(np.sqrt(z))
+
+
+_SPLIT = 134217729.0  # 2**27 + 1, Veltkamp splitting of a double
+
+
+def _two_sum(a, b):
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def _two_prod(a, b):
+    p = a * b
+    ca = _SPLIT * a
+    ah = ca - (ca - a)
+    al = a - ah
+    cb = _SPLIT * b
+    bh = cb - (cb - b)
+    bl = b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def sqrt_residual(w, s):
+    """``w - s**2`` for complex arrays, accurate to ``~eps**2 |w|`` (error-free products).
+
+    With ``s`` a rounded square root of ``w``, ``delta = sqrt_residual(w, s) / (2 s)``
+    is the correction that makes ``s + delta`` the square root to about twice
+    double precision. The kernels use it to move the argument of cos/sin by
+    ``delta`` to first order, which removes the ``|lam| * eps`` argument error
+    of a rounded root (otherwise the dominant error near the poles at large
+    ``|lam|``). In exact arithmetic the residual is 0, so it does not disturb a
+    complex-step derivative. Valid for ``|w| < 1e290`` (callers check).
+    """
+    a, b = s.real, s.imag
+    a2, a2e = _two_prod(a, a)
+    b2, b2e = _two_prod(b, b)
+    ab, abe = _two_prod(a, b)
+    t1, e1 = _two_sum(w.real, -a2)
+    t2, e2 = _two_sum(t1, b2)
+    re = t2 + (((e1 + e2) - a2e) + b2e)
+    t3, e3 = _two_sum(w.imag, -2.0 * ab)
+    im = t3 + (e3 - 2.0 * abe)
+    return re + 1j * im
+
+
+def refined_sqrt(w):
+    """Principal ``sqrt(w)`` and the correction ``d`` with ``sqrt(w) ~ s + d``."""
+    s = np.sqrt(w)
+    ok = np.abs(w) < 1e280
+    with np.errstate(invalid="ignore", divide="ignore"):
+        d = np.where(ok, sqrt_residual(np.where(ok, w, 0), np.where(ok, s, 0)) / (2 * s), 0)
+    return s, np.where(np.isfinite(d), d, 0)
+
+
+def refined_fourth_root(z):
+    """Principal fourth root ``lam``, its correction ``d`` and ``sqrt(z)``.
+
+    ``lam + d`` is ``z**0.25`` to about twice double precision (see
+    :func:`sqrt_residual`).
+    """
+    s, ds = refined_sqrt(z)
+    lam = np.sqrt(s)
+    ok = np.abs(s) < 1e280
+    with np.errstate(invalid="ignore", divide="ignore"):
+        d = np.where(ok, (sqrt_residual(np.where(ok, s, 0), np.where(ok, lam, 0)) + ds)
+                     / (2 * lam), 0)
+    return lam, np.where(np.isfinite(d), d, 0), s
 
 
 def scaled_trig(x):

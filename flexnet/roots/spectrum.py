@@ -74,7 +74,17 @@ class Spectrum:
         s = self._samples.get(omega)
         if s is None:
             w2 = omega * omega if omega >= 0 else -omega * omega
-            s = self.system.sample(w2)
+            w2_0 = w2
+            for k in range(12):
+                try:
+                    s = self.system.sample(w2)
+                    break
+                except (ArithmeticError, np.linalg.LinAlgError):
+                    # (numerically) on a member pole or a released block's
+                    # root: a measure-zero point; move off it by a few ulps
+                    w2 = w2_0 * (1 + 4.0**k * 2.2e-16) if w2_0 else 4.0**k * 1e-300
+            else:
+                raise AnalysisError(f"K cannot be factorized near omega = {omega!r}")
             self._samples[omega] = s
         return s
 

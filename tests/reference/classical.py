@@ -28,7 +28,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 __all__ = [
-    "roots_in", "first_roots", "merge_close", "beam_rows", "equilibrated_det",
+    "roots_in", "first_roots", "merge_close", "beam_rows", "equilibrated_det", "assemble",
     "cantilever", "free_free", "pinned_pinned", "clamped_clamped",
     "clamped_pinned", "pinned_free", "string_fixed_fixed_mass",
     "beam_column_pinned", "beam_column_clamped", "beam_column_cantilever",
@@ -101,11 +101,31 @@ def first_roots(f, n, start, step, chunk=None, vectorized=False, stop=1e7):
 
 
 def equilibrated_det(M):
-    """det(M) after scaling each row by 1/max|row| (sign/roots unchanged)."""
-    M = np.array(M)
-    s = np.max(np.abs(M), axis=1)
-    s[s == 0] = 1.0
-    return np.linalg.det(M / s[:, None])
+    """det(M) after scaling each row by 1/max|row| (sign/roots unchanged).
+    M may be a stack (..., n, n)."""
+    M = np.asarray(M)
+    s = np.max(np.abs(M), axis=-1, keepdims=True)
+    s = np.where(s == 0, 1.0, s)
+    return np.linalg.det(M / s)
+
+
+def assemble(rows, shape=()):
+    """Build a (stack of) matrices from rows given as lists of column blocks.
+    A block is an array of shape (k,) + shape (k columns), or a scalar /
+    shape-shaped array (one column).  Returns an array (*shape, nrows, ncols)."""
+    shape = tuple(shape)
+    out = []
+    for r in rows:
+        parts = []
+        for blk in r:
+            blk = np.asarray(blk)
+            if blk.ndim == 0 or blk.shape == shape:
+                blk = np.broadcast_to(blk, shape)[None]
+            else:
+                blk = np.broadcast_to(blk, (blk.shape[0],) + shape)
+            parts.append(blk)
+        out.append(np.concatenate(parts, axis=0))
+    return np.moveaxis(np.stack(out), [0, 1], [-2, -1])
 
 
 # ----------------------------------------------------------------------------
@@ -253,7 +273,8 @@ def beam_column_cantilever(p, n):
 
 
 def portal_frame_det(lam):
-    """Determinant (row-equilibrated, normalised basis) of the portal frame BVP.
+    """Determinant (row-equilibrated, normalised basis) of the portal frame BVP
+    (lam may be an array).
 
     Model: columns 1 (X = 0) and 2 (X = 1), height 1, clamped at Y = 0; beam of
     span 1 along Y = 1, rigidly joined to both column tops.  EI = sigma = 1 for
@@ -267,12 +288,13 @@ def portal_frame_det(lam):
       corner 2: v2(1) = u, w(1) = 0, w'(1) = -v2'(1), v2''(1) - w''(1) = 0;
       sway:     -omega^2 u = v1'''(1) + v2'''(1)      (omega = lam^2).
     Unknowns: [c1(4), c2(4), cb(4), u] -> 13 x 13."""
+    lam = np.asarray(lam, dtype=float)
     R = lambda x, k: beam_rows(lam, 1.0, x, k)
-    z = np.zeros(4)
+    z = np.zeros((4,) + lam.shape)
     rows = []
 
     def row(c1=z, c2=z, cb=z, u=0.0):
-        rows.append(np.concatenate([c1, c2, cb, [u]]))
+        rows.append([c1, c2, cb, u])
 
     for k in (0, 1):
         row(c1=R(0, k))
@@ -286,12 +308,12 @@ def portal_frame_det(lam):
     row(c2=R(1, 1), cb=R(1, 1))
     row(c2=R(1, 2), cb=-R(1, 2))
     row(c1=R(1, 3), c2=R(1, 3), u=lam ** 4)
-    return equilibrated_det(np.array(rows))
+    return equilibrated_det(assemble(rows, lam.shape))
 
 
 def portal_frame(n):
     """First n natural frequencies omega (in sqrt(EI/(sigma L^4))) of the plane
     portal frame described in ``portal_frame_det`` (13 x 13 BVP determinant,
     roots in lam = sqrt(omega))."""
-    lams = first_roots(portal_frame_det, n, 0.3, 0.005)
+    lams = first_roots(portal_frame_det, n, 0.3, 0.005, vectorized=True)
     return [l * l for l in lams]

@@ -25,8 +25,8 @@ import math
 
 import numpy as np
 
-from .classical import (beam_rows, cantilever, equilibrated_det, first_roots,
-                        merge_close, roots_in)
+from .classical import (assemble, beam_rows, cantilever, equilibrated_det,
+                        first_roots, roots_in)
 
 __all__ = [
     "hub_beams", "hub_beams_poles", "hub_beams_zeros", "hub_beams_symmetric",
@@ -96,17 +96,17 @@ def hub_beams_det(P1, P2, l, sym=False):
     antisym: y(0) = R theta, y'(0) = theta, y''(1) = y'''(1) = 0,
              -J w^2 theta - 2 y''(0) + 2 R y'''(0) = 0;
     sym:     y(0) = w, y'(0) = 0, y''(1) = y'''(1) = 0, -M w^2 w + 2 y'''(0) = 0."""
+    l = np.asarray(l, dtype=float)
     R, J, M = P1, _hub_J(P1, P2), 2.0 * P2
     B = lambda x, k: beam_rows(l, 1.0, x, k)
     w2 = l ** 4
     if not sym:
-        rows = [np.r_[B(0, 0), -R], np.r_[B(0, 1), -1.0], np.r_[B(1, 2), 0.0],
-                np.r_[B(1, 3), 0.0],
-                np.r_[-2 * B(0, 2) + 2 * R * B(0, 3), -J * w2]]
+        rows = [[B(0, 0), -R], [B(0, 1), -1.0], [B(1, 2), 0.0], [B(1, 3), 0.0],
+                [-2 * B(0, 2) + 2 * R * B(0, 3), -J * w2]]
     else:
-        rows = [np.r_[B(0, 0), -1.0], np.r_[B(0, 1), 0.0], np.r_[B(1, 2), 0.0],
-                np.r_[B(1, 3), 0.0], np.r_[2 * B(0, 3), -M * w2]]
-    return equilibrated_det(np.array(rows))
+        rows = [[B(0, 0), -1.0], [B(0, 1), 0.0], [B(1, 2), 0.0], [B(1, 3), 0.0],
+                [2 * B(0, 3), -M * w2]]
+    return equilibrated_det(assemble(rows, l.shape))
 
 
 def hub_beams_poles(P1, P2, n):
@@ -199,44 +199,42 @@ def rigid_frame(r, n):
 # =============================================================================
 
 def _alpha_beta(sigma, T, lam2):
-    """alpha^2, beta^2 for y'''' + T y'' - sigma T lam^2 y = 0 (lam2 = lam^2).
-    k^2 = alpha^2 or -beta^2; cancellation-free for real lam2 > 0."""
+    """alpha^2, beta^2 for y'''' + T y'' - sigma T lam^2 y = 0 (lam2 = lam^2):
+    k^2 = alpha^2 or -beta^2.  Real lam2 > 0: cancellation-free real values;
+    otherwise complex (either branch of the square root gives the same
+    solution space)."""
     lam2 = np.asarray(lam2)
-    r = np.sqrt(T * T + 4.0 * sigma * T * lam2 + 0j)
     if np.isrealobj(lam2) and np.all(lam2 > 0):
-        r = r.real
-        a2 = 2.0 * sigma * T * lam2 / (T + r)
-        b2 = (T + r) / 2.0
-    else:
-        a2 = (r - T) / 2.0
-        b2 = (T + r) / 2.0
-    return a2, b2
+        r = np.sqrt(T * T + 4.0 * sigma * T * lam2)
+        return 2.0 * sigma * T * lam2 / (T + r), (T + r) / 2.0
+    r = np.sqrt(T * T + 4.0 * sigma * T * lam2 + 0j)
+    return (r - T) / 2.0, (T + r) / 2.0
 
 
 def _shc(a, x):
-    """sinh(a x)/a, entire in a^2 (x at a = 0)."""
+    """sinh(a x)/a, entire in a^2 (= x at a = 0)."""
     a = np.asarray(a)
     small = np.abs(a * x) < 1e-8
     with np.errstate(all="ignore"):
-        v = np.where(small, x * (1 + (a * x) ** 2 / 6), np.sinh(a * x) / np.where(small, 1, a))
-    return v
+        return np.where(small, x * (1 + (a * x) ** 2 / 6), np.sinh(a * x) / np.where(small, 1, a))
 
 
 def _snc(b, x):
-    """sin(b x)/b."""
+    """sin(b x)/b (= x at b = 0)."""
     b = np.asarray(b)
     small = np.abs(b * x) < 1e-8
     with np.errstate(all="ignore"):
-        v = np.where(small, x * (1 - (b * x) ** 2 / 6), np.sin(b * x) / np.where(small, 1, b))
-    return v
+        return np.where(small, x * (1 - (b * x) ** 2 / 6), np.sin(b * x) / np.where(small, 1, b))
 
 
 def _bc_rows(a2, b2, x):
     """Rows (k = 0..3) of the beam-column basis
-    [sinh(a x)/a, cosh(a x), sin(b x)/b, cos(b x)]."""
-    a, b = np.sqrt(a2 + 0j), np.sqrt(b2 + 0j)
-    if np.isrealobj(a2) and np.isrealobj(b2) and a2 >= 0 and b2 >= 0:
-        a, b = a.real, b.real
+    [sinh(a x)/a, cosh(a x), sin(b x)/b, cos(b x)] (entire in a^2, b^2)."""
+    a2, b2 = np.asarray(a2), np.asarray(b2)
+    if np.isrealobj(a2) and np.isrealobj(b2):
+        a, b = np.sqrt(a2), np.sqrt(b2)          # a2, b2 >= 0 on this path
+    else:
+        a, b = np.sqrt(a2 + 0j), np.sqrt(b2 + 0j)
     Sa, Ca = _shc(a, x), np.cosh(a * x)
     Sb, Cb = _snc(b, x), np.cos(b * x)
     return [np.array([Sa, Ca, Sb, Cb]),
@@ -246,31 +244,36 @@ def _bc_rows(a2, b2, x):
 
 
 def _flex_matrix(m, sigma, T, lam2, root):
-    """5x5 matrix, unknowns [B1..B4 (boom), A (membrane z = A sin(l x)/l)].
-    root = 'pinned' (y''(0)=0: poles, u = 0), 'clamped' (y'(0)=0: zeros and
-    symmetric modes) or 'torque' (u = -(2/T) y''(0) = 1: transfer function)."""
+    """5x5 matrix (or stack), unknowns [B1..B4 (boom), A (membrane
+    z = A sin(l x)/l)].  root = 'pinned' (y''(0)=0: poles, u = 0), 'clamped'
+    (y'(0)=0: zeros and symmetric modes) or 'torque' (u = -(2/T) y''(0) = 1:
+    transfer function)."""
+    lam2 = np.asarray(lam2)
     a2, b2 = _alpha_beta(sigma, T, lam2)
     Y0, Y1 = _bc_rows(a2, b2, 0.0), _bc_rows(a2, b2, 1.0)
-    lam = np.sqrt(lam2 + 0j)
-    if np.isrealobj(lam2) and lam2 > 0:
-        lam = lam.real
-    zs, zc = _snc(lam, 1.0), np.cos(lam)          # z(1)/A, z'(1)/A
-    rows = [np.r_[Y0[0], 0.0]]                      # y(0) = 0
-    if root == "pinned":
-        rows.append(np.r_[Y0[2], 0.0])
-    elif root == "clamped":
-        rows.append(np.r_[Y0[1], 0.0])
+    if np.isrealobj(lam2) and np.all(lam2 > 0):
+        lam = np.sqrt(lam2)
     else:
-        rows.append(np.r_[-(2.0 / T) * Y0[2], 0.0])
-    rows.append(np.r_[Y1[2], 0.0])                  # y''(1) = 0 (pinned tip)
-    rows.append(np.r_[-Y1[0], zs])                  # z(1) = y(1)
+        lam = np.sqrt(lam2 + 0j)
+    zs, zc = _snc(lam, 1.0), np.cos(lam)          # z(1)/A, z'(1)/A
+    rows = [[Y0[0], 0.0]]                           # y(0) = 0
+    if root == "pinned":
+        rows.append([Y0[2], 0.0])                   # y''(0) = 0
+    elif root == "clamped":
+        rows.append([Y0[1], 0.0])                   # y'(0) = 0
+    else:
+        rows.append([-(2.0 / T) * Y0[2], 0.0])      # u = 1
+    rows.append([Y1[2], 0.0])                       # y''(1) = 0 (pinned tip)
+    rows.append([-Y1[0], zs])                       # z(1) = y(1)
     # tip bar: -m l^2 y(1) - (1/T) y'''(1) - y'(1) + z'(1) = 0
-    rows.append(np.r_[-m * lam2 * Y1[0] - Y1[3] / T - Y1[1], zc])
-    return np.array(rows)
+    rows.append([-m * lam2 * Y1[0] - Y1[3] / T - Y1[1], zc])
+    return assemble(rows, lam2.shape)
 
 
 def flexible_frame_det(m, sigma, T, lam, root="pinned"):
-    """Row-equilibrated determinant of the 5x5 BVP at real lam = omega > 0."""
+    """Row-equilibrated determinant of the 5x5 BVP at real lam = omega > 0
+    (lam may be an array)."""
+    lam = np.asarray(lam, dtype=float)
     return equilibrated_det(_flex_matrix(m, sigma, T, lam * lam, root))
 
 
@@ -290,14 +293,14 @@ def flexible_frame_poles(m, sigma, T, n):
     5x5 determinant in [sinh(ax)/a, cosh ax, sin(bx)/b, cos bx, sin(lx)/l]."""
     _check_T(T)
     f = lambda l: flexible_frame_det(m, sigma, T, l, "pinned")
-    return first_roots(f, n, 1e-4, 0.004)
+    return first_roots(f, n, 1e-4, 0.004, vectorized=True)
 
 
 def flexible_frame_zeros(m, sigma, T, n):
     """First n zeros of phi/u: phi = 0, i.e. clamped boom roots (y'(0) = 0)."""
     _check_T(T)
     f = lambda l: flexible_frame_det(m, sigma, T, l, "clamped")
-    return first_roots(f, n, 1e-4, 0.004)
+    return first_roots(f, n, 1e-4, 0.004, vectorized=True)
 
 
 def flexible_frame_symmetric(m, sigma, T, n):
@@ -306,7 +309,7 @@ def flexible_frame_symmetric(m, sigma, T, n):
     clamped-root problem: identical to the zeros."""
     _check_T(T)
     f = lambda l: flexible_frame_det(m, sigma, T, l, "clamped")
-    return first_roots(f, n, 1e-4, 0.004)
+    return first_roots(f, n, 1e-4, 0.004, vectorized=True)
 
 
 def flexible_frame_J(m, sigma, T=None):
@@ -388,13 +391,14 @@ def flexible_frame(m, sigma, T, n):
 #               w, w''' continuous, w'(1-) = w'(1+) = 0).
 
 def _tri_matrix(lam, cls, constrained, load=None):
+    lam = np.asarray(lam)
     B1 = lambda x, k: beam_rows(lam, 1.0, x, k)
-    z = np.zeros(4)
+    z = np.zeros((4,) + lam.shape)
     rows = []
     if cls == "anti":
         B2 = lambda x, k: beam_rows(lam, 2.0, x, k)
-        R = lambda r: np.r_[r, z]
-        S = lambda r: np.r_[z, r]
+        R = lambda r: [r, z]
+        S = lambda r: [z, r]
         rows.append(R(B1(0, 0)))
         if load is not None:
             rows.append(R(B1(0, 2)))             # w''(0+) = -Q/2 (rhs)
@@ -402,26 +406,27 @@ def _tri_matrix(lam, cls, constrained, load=None):
             rows.append(R(B1(0, 1)))
         else:
             rows.append(R(B1(0, 2)))
-        rows += [R(B1(1, 2)), S(B2(0, 2)), np.r_[B1(1, 0), -B2(0, 0)],
-                 np.r_[-B1(1, 3), B2(0, 3)], S(B2(2, 0)), S(B2(2, 2))]
+        rows += [R(B1(1, 2)), S(B2(0, 2)), [B1(1, 0), -B2(0, 0)],
+                 [-B1(1, 3), B2(0, 3)], S(B2(2, 0)), S(B2(2, 2))]
     else:
-        R = lambda r: np.r_[r, z, z]
-        S1 = lambda r: np.r_[z, r, z]
-        S2 = lambda r: np.r_[z, z, r]
+        R = lambda r: [r, z, z]
+        S1 = lambda r: [z, r, z]
+        S2 = lambda r: [z, z, r]
         rows += [R(B1(0, 1)), R(B1(0, 3)), R(B1(1, 2)), S1(B1(0, 2)),
-                 np.r_[B1(1, 0), -B1(0, 0), z], np.r_[-B1(1, 3), B1(0, 3), z],
-                 np.r_[z, B1(1, 0), -B1(0, 0)], np.r_[z, B1(1, 3), -B1(0, 3)]]
+                 [B1(1, 0), -B1(0, 0), z], [-B1(1, 3), B1(0, 3), z],
+                 [z, B1(1, 0), -B1(0, 0)], [z, B1(1, 3), -B1(0, 3)]]
         if constrained and load is None:
             rows += [S1(B1(1, 1)), S2(B1(0, 1))]
         else:
-            rows += [np.r_[z, B1(1, 1), -B1(0, 1)], np.r_[z, B1(1, 2), -B1(0, 2)]]
+            rows += [[z, B1(1, 1), -B1(0, 1)], [z, B1(1, 2), -B1(0, 2)]]
         rows += [S2(B1(1, 2)), S2(B1(1, 3))]
-    return np.array(rows)
+    return assemble(rows, lam.shape)
 
 
 def triangle_class_det(lam, cls, constrained=False):
-    """Row-equilibrated determinant of a half model ('anti' 8x8, 'sym' 12x12)."""
-    return equilibrated_det(_tri_matrix(lam, cls, constrained))
+    """Row-equilibrated determinant of a half model ('anti' 8x8, 'sym' 12x12);
+    lam may be an array."""
+    return equilibrated_det(_tri_matrix(np.asarray(lam, dtype=float), cls, constrained))
 
 
 def triangle_c3_roots(lam_max):
@@ -472,7 +477,7 @@ def _tri_roots(cls, constrained, lam_max):
                        - 2 * np.tanh(2 * l) * np.sin(2 * l) * (1 / np.cosh(l) + np.cos(l)))
         return roots_in(f, 0.3, lam_max, 0.005, vectorized=True)
     f = lambda l: triangle_class_det(l, cls, constrained)
-    return roots_in(f, 0.3, lam_max, 0.005)
+    return roots_in(f, 0.3, lam_max, 0.005, vectorized=True)
 
 
 def _combine(lists, rtol=1e-9):
