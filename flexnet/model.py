@@ -113,9 +113,32 @@ class Model:
         except ElementError as exc:
             raise _error(e.pos, f"{e.kind} '{e.name}': {exc}") from None
 
+    def _free_ends(self):
+        """Line-member ends at nodes nothing else touches (no other element,
+        support or port): condensed inside the member, exactly."""
+        uses = {n: 0 for n in self.node_names}
+        for e in self.spec.elements:
+            for key in ("nodes", "node", "attach"):
+                v = e.values.get(key)
+                for n in ((v,) if isinstance(v, str) else (v or ())):
+                    uses[n] += 1
+        for n, dofs in self.spec.supports.items():
+            uses[n] += bool(dofs)
+        for p in self.spec.ports:
+            for n, _, _ in p.actuator + p.sensor:
+                uses[n] += 1
+        out = {}
+        for e in self.spec.elements:
+            if issubclass(REGISTRY[e.kind], LineElement):
+                ends = [i for i, n in enumerate(e.values["nodes"]) if uses[n] == 1]
+                if len(ends) == 1:
+                    out[e.name] = ends[0]
+        return out
+
     def _build_elements(self):
         elements = []
         later = []
+        free = self._free_ends()
         for e in self.spec.elements:
             if e.kind == "rigid_body":
                 later.append(e)
@@ -127,7 +150,8 @@ class Model:
                 if length <= 1e-12 * size:
                     raise _error(e.field_pos.get("nodes", e.pos),
                                  f"{e.kind} '{e.name}' has zero length (nodes '{a}' and '{b}' coincide)")
-            elements.append(self._make(e, e.values))
+            values = dict(e.values, _free_end=free[e.name]) if e.name in free else e.values
+            elements.append(self._make(e, values))
         forces = {}
         for el in elements:
             for node, f in el.end_forces().items():

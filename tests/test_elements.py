@@ -67,6 +67,8 @@ def test_released_end_tip_stiffness_is_3EI_over_L3():
     elements:
       e: {kind: beam, nodes: [a, b], EI: 5, mass: 1, release: {end: pin}}
     supports: {a: fixed}
+    ports:
+      tip: {actuator: {node: b, dof: uy}}   # keeps b a node (not a condensed free end)
     """
     m = model_from(text)
     k = m.system().matrix(0.0)

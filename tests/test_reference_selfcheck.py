@@ -599,4 +599,3 @@ def test_mpmath_precision():
         return mp.det(A) / cosh(l) ** 3
 
     check([v for v, k in P.triangle_pitch_zeros(8)], fpitch, *sq)
-    print("max rel err vs mpmath", max(err))

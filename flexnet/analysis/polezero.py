@@ -132,7 +132,12 @@ def pole_zero(model, port=None, count=10, participation=None) -> PoleZero:
     nat = free.first(count + 1)
     omega_max = max(nat[-1].omega, free.omega_ref) if nat else free.omega_ref
     while True:
-        f, h = free.up_to(omega_max), held.up_to(omega_max)
+        f = free.up_to(omega_max)
+        # interlacing: each held root lies between consecutive free roots or on
+        # one of them (a cancellation); samples just either side of every free
+        # root isolate them all
+        held.seed([r.omega * (1 + e) for r in f if r.omega > 0 for e in (-1e-10, 1e-10)])
+        h = held.up_to(omega_max)
         merged = _merge(f, h)
         poles = [(w, k - kc) for w, k, kc in merged if k > kc]
         zeros = [(w, kc - k) for w, k, kc in merged if kc > k]

@@ -42,7 +42,8 @@ from math import comb, factorial
 
 import numpy as np
 
-from .special import cosh_sinhc_sq, finish, prepare, real_only, sign_logabs, solve_small
+from .special import (cosh_sinhc_sq, finish, prepare, quadratic_residual, real_only,
+                      sign_logabs, solve_small, sqrt_residual)
 
 __all__ = ["beam_column_stiffness", "beam_column_char", "beam_column_count",
            "beam_column_transfer"]
@@ -124,15 +125,40 @@ def _stiffness_from_phi(phi, p):
 
 
 # --------------------------------------------------------------------------
-# well-conditioned basis for larger roots
+# well-conditioned bases for larger roots
 # --------------------------------------------------------------------------
+#
+# A basis is described by flat arrays: ``pair`` (n, 2) tells whether block 0
+# (columns 0, 1) / block 1 (columns 2, 3) is a *pair* -- the two functions
+# ``exp(m t) cosh(d t)``, ``exp(m t) sinh(d t)/d`` (t = x - x0, w = d**2) that
+# span ``exp((m +- d) t)`` -- or two *singles* ``exp(r (x - x0))``; ``m``, ``w``
+# (n, 2) per block, ``roots``, ``droots`` and ``x0`` (n, 4) per column, ``dd``
+# (n, 2) a first-order correction of ``d``. Shifts x0 in {0, 1} keep every
+# exponential at modulus <= 1 on [0, 1].
 
-def _basis(a2, b2):
-    """Choose the basis. Returns a dict of flat arrays describing it.
+def _finish_basis(pair, m, w, roots, droots=None, dd=None):
+    x0 = (roots.real > 0).astype(float)
+    for blk in range(2):
+        c = 2 * blk
+        shift = (m[:, blk].real > 0).astype(float)
+        x0[:, c] = np.where(pair[:, blk], shift, x0[:, c])
+        x0[:, c + 1] = np.where(pair[:, blk], shift, x0[:, c + 1])
+    if droots is None:
+        droots = np.zeros_like(roots)
+    if dd is None:
+        dd = np.zeros_like(m)
+    return dict(pair=pair, m=m, w=w, roots=roots, x0=x0, droots=droots, dd=dd)
 
-    Columns 0, 1 form block 0 and columns 2, 3 block 1; a block is either a
-    *pair* (parameters m, w = d**2, common shift x0) or two *singles*
-    ``exp(r (x - x0))``. ``roots`` (n, 4) and ``x0`` (n, 4) are per column.
+
+def _basis_general(a2, b2):
+    """Basis for complex (z, p).
+
+    One root pair small (``|r| <= 1``): ``cosh(r x), sinh(r x)/r`` (series in
+    ``r**2``) and end-scaled exponentials for the other pair. Otherwise the
+    roots are grouped ``(alpha, s i beta)``, ``(-alpha, -s i beta)`` with real
+    parts of equal sign (closest together if the other grouping would split
+    two nearly equal roots, ``z ~ -p**2/4``): a close group is a pair, a
+    distant one two singles.
     """
     n = a2.shape[0]
     alpha, beta = np.sqrt(a2), np.sqrt(b2)
@@ -140,8 +166,6 @@ def _basis(a2, b2):
     abs_a, abs_b = np.abs(alpha), np.abs(beta)
     case_a = np.minimum(abs_a, abs_b) <= _R_PAIR
 
-    # group choice when both are large: same-sign real parts, unless that puts
-    # two nearly equal roots into different groups
     s = np.where(alpha.real * ib.real >= 0, 1.0, -1.0)
     s = np.where(np.abs(alpha + s * ib) < _CROSS, -s, s)
     r2 = s * ib
@@ -149,7 +173,6 @@ def _basis(a2, b2):
     d = (alpha - r2) / 2
     close = np.abs(d) <= _R_PAIR
 
-    # case a: the small root pair (+-rs, series in ws = rs**2) and singles +-rl
     a_small = abs_a <= abs_b
     ws = np.where(a_small, a2, -b2)
     rs = np.where(a_small, alpha, ib)
@@ -164,24 +187,154 @@ def _basis(a2, b2):
     roots[:, 1] = np.where(case_a, -rs, r2)
     roots[:, 2] = np.where(case_a, rl, -alpha)
     roots[:, 3] = np.where(case_a, -rl, -r2)
-    x0 = (roots.real > 0).astype(float)          # singles: |exp(r (x - x0))| <= 1
-    for c, sel, mm in ((0, pair0, m0), (2, pair1, -m0)):
-        shift = (mm.real > 0).astype(float)      # pairs: |exp(m (x - x0))| <= 1
-        x0[:, c] = np.where(sel, shift, x0[:, c])
-        x0[:, c + 1] = np.where(sel, shift, x0[:, c + 1])
-    return dict(pair=np.stack([pair0, pair1], 1), m=np.stack([m0, -m0], 1),
-                w=np.stack([w0, w0], 1), roots=roots, x0=x0,
-                sigma=np.maximum(1.0, np.maximum(abs_a, abs_b)))
+    return _finish_basis(np.stack([pair0, pair1], 1), np.stack([m0, -m0], 1),
+                         np.stack([w0, w0], 1), roots)
 
 
-def _pair_values(m, w, t):
+def _mw(z, p):
+    """``M, W`` with roots ``+-sqrt(M) +- sqrt(W)`` (useful for z < 0).
+
+    ``M = (sqrt(-z) - p/2)/2``, ``W = -(sqrt(-z) + p/2)/2``: symmetric in the
+    two root pairs, hence analytic through the double root ``z = -p**2/4``
+    where ``sqrt(p**2 + 4 z)`` is not (a complex step there needs this).
+    """
+    s = np.sqrt(-z)
+    return (s - p / 2) / 2, -(s + p / 2) / 2
+
+
+def _basis_split(z, p, a2, b2):
+    """Real (z, p) with real ``w1 = alpha**2``, ``w2 = -beta**2``, roots ``+-sqrt(w)``.
+
+    Per root pair: a series pair (``|w| <= 1``), a trigonometric pair
+    ``cos(rho x), sin(rho x)/rho`` (``w = -rho**2``) or real end-scaled
+    exponentials (``w > 0``). Only real functions of real arguments, so a
+    complex step off the real axis stays exact.
+    """
+    w1, w2 = a2, -b2
+    r1, r2 = np.sqrt(w1), np.sqrt(w2)
+    single1 = (np.abs(w1) > _R_PAIR ** 2) & (w1.real > 0)
+    single2 = (np.abs(w2) > _R_PAIR ** 2) & (w2.real > 0)
+    pair = np.stack([~single1, ~single2], 1)
+    m = np.zeros((z.shape[0], 2), dtype=complex)
+    w = np.stack([w1, w2], 1)
+    roots = np.stack([r1, -r1, r2, -r2], 1)
+    # One Newton step on w**2 + p w - z = 0 (residual summed error-free) plus
+    # the square root's own rounding: root errors |r| eps are phase errors that
+    # the poles amplify at large |r|; removing them makes the kernel as
+    # accurate as the closed-form bending one.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dr = []
+        for wi, ri in ((w1, r1), (w2, r2)):
+            fp = 2 * wi + p
+            ok = (np.abs(fp) > 1e-3 * (np.abs(wi) + np.abs(p))) & (np.abs(wi) > 0)
+            dw = np.where(ok, -quadratic_residual(wi, p, z) / np.where(ok, fp, 1), 0)
+            dri = (sqrt_residual(wi, ri) + dw) / (2 * ri)
+            dr.append(np.where(ok & np.isfinite(dri), dri, 0))
+    droots = np.stack([dr[0], -dr[0], dr[1], -dr[1]], 1)
+    return _finish_basis(pair, m, w, roots, droots, np.stack(dr, 1))
+
+
+def _basis_zpair(z, p):
+    """Real z < 0 with roots ``+-(m +- d)``, ``m = sqrt(M) >= 1/2``, ``d**2 = W``.
+
+    Pairs ``exp(+-m (x - x0)) {cosh(d x), sinh(d x)/d}``: complex conjugate
+    roots ``+-(a +- i b)`` (``p**2 + 4z < 0``) or two nearly equal real root
+    pairs (tension near ``z = -p**2/4``); real for real (z, p).
+    """
+    mm, ww = _mw(z, p)
+    m = np.sqrt(mm)
+    d = np.sqrt(ww)
+    roots = np.stack([m + d, m - d, -m - d, -m + d], 1)
+    pair = np.ones((z.shape[0], 2), dtype=bool)
+    return _finish_basis(pair, np.stack([m, -m], 1), np.stack([ww, ww], 1), roots)
+
+
+def _product_values(mm, ww, x):
+    """G for the basis ``{C_M C_W, C_M S_W, S_M C_W, S_M S_W}``.
+
+    ``C_X = cosh(sqrt(X) x)``, ``S_X = sinh(sqrt(X) x)/sqrt(X)``: the roots
+    ``+-sqrt(M) +- sqrt(W)`` as products, bounded and well conditioned where
+    both root pairs lie near ``+-i sqrt(p/2)`` (compression, ``z ~ -p**2/4``,
+    ``|M|`` small), and real for real (z, p).
+    """
+    def funcs(v):
+        c = np.empty(v.shape, dtype=complex)
+        s = np.empty(v.shape, dtype=complex)
+        small = np.abs(v) <= _R_PAIR ** 2
+        c[small], s[small] = cosh_sinhc_sq(v[small], x)
+        if (~small).any():
+            d = np.sqrt(v[~small])
+            c[~small] = np.cosh(d * x)
+            s[~small] = np.sinh(d * x) / d
+        # derivatives: C' = v S, S' = C
+        dc = [c, v * s, v * c, v * v * s]
+        ds = [s, c, v * s, v * c]
+        return dc, ds
+
+    cm, sm = funcs(mm)
+    cw, sw = funcs(ww)
+    g = np.empty(mm.shape + (4, 4), dtype=complex)
+    for k, (fa, fb) in enumerate(((cm, cw), (cm, sw), (sm, cw), (sm, sw))):
+        for j in range(4):
+            g[:, j, k] = sum(comb(j, i) * fa[i] * fb[j - i] for i in range(j + 1))
+    return g
+
+
+def _classify(z, p, a2, b2):
+    """Evaluation path per point: 0 series, 1 general, 2 split, 3 zpair, 4 product.
+
+    Paths 2-4 (and 0) use real functions only for real (z, p); they are
+    chosen for real points and complex steps off them. Near the compression
+    double root the split basis degenerates (two trigonometric pairs of
+    nearly equal frequency), and the product basis takes over.
+    """
+    kind = np.ones(z.shape, dtype=np.int8)
+    scale = np.abs(z) + np.abs(p) ** 2 + 1.0
+    real = ((np.abs(z.imag) <= 1e-8 * scale)
+            & (np.abs(p.imag) <= 1e-8 * (np.abs(p) + np.sqrt(np.abs(z)) + 1.0)))
+    disc = (p * p + 4 * z).real
+    w1, w2 = a2.real, -b2.real
+    big1, big2 = np.abs(a2) > _R_PAIR ** 2, np.abs(b2) > _R_PAIR ** 2
+    gap = np.abs(np.sqrt(np.abs(w1)) - np.sqrt(np.abs(w2)))
+    # tension: real roots r1 ~ r2 (pair half-distance <= 1, W <= 1)
+    both_pos = big1 & big2 & (w1 > 0) & (w2 > 0) & (gap <= 2 * _R_PAIR)
+    # compression: frequencies rho1 ~ rho2 (|M| = (gap/2)**2 <= 1/4)
+    both_trig = big1 & big2 & (w1 < 0) & (w2 < 0) & (gap <= _R_PAIR)
+    mm = _mw(z, p)[0].real
+    split_ok = (disc >= 0) & ~both_pos & ~both_trig
+    zpair = ((disc < 0) & (mm >= 0.25)) | ((disc >= 0) & both_pos)
+    product = ((disc < 0) & (mm < 0.25)) | ((disc >= 0) & both_trig)
+    kind[real & split_ok] = 2
+    kind[real & zpair] = 3
+    kind[real & product] = 4
+    kind[np.maximum(np.abs(a2), np.abs(b2)) <= _R_SERIES ** 2] = 0
+    return kind
+
+
+def _pair_values(m, w, t, dd=None):
     """Derivatives 0..3 of exp(m t) cosh(d t) and exp(m t) sinh(d t)/d (w = d**2).
 
     With ``r = m +- d`` the j-th derivatives are binomial sums in m and d; only
-    even powers of d survive, so they are analytic in w.
+    even powers of d survive, so they are analytic in w. ``cosh(d t)`` and
+    ``sinh(d t)/d`` come from series in ``w t**2`` for ``|w| <= 1`` and
+    directly otherwise (only for bounded, trigonometric pairs, ``d`` nearly
+    imaginary); ``dd`` moves ``d`` to first order.
     """
+    t = np.broadcast_to(t, m.shape)
     e = np.exp(m * t)
-    ch, shc = cosh_sinhc_sq(w, t)
+    ch = np.empty(m.shape, dtype=complex)
+    shc = np.empty(m.shape, dtype=complex)
+    big = np.abs(w) > _R_PAIR ** 2
+    ch[~big], shc[~big] = cosh_sinhc_sq(w[~big], t[~big])
+    if big.any():
+        d = np.sqrt(w[big])
+        tb = t[big]
+        cb = np.cosh(d * tb)
+        sb = np.sinh(d * tb) / d
+        if dd is not None:
+            e_d = dd[big]
+            cb, sb = cb + e_d * tb * d * sb, sb + e_d * (tb * cb - sb) / d
+        ch[big], shc[big] = cb, sb
     sh_d = w * shc                       # d sinh(d t)
     g = np.empty((2, 4) + m.shape, dtype=complex)
     for j in range(4):
@@ -207,23 +360,28 @@ def _values(basis, x):
     n = roots.shape[0]
     g = np.empty((n, 4, 4), dtype=complex)
     with np.errstate(under="ignore"):
-        # singles everywhere (overwritten by pairs below)
         t = x - x0
-        e = np.exp(roots * t)
+        e = np.exp(roots * t) * (1 + basis["droots"] * t)
         for j in range(4):
             g[:, j, :] = roots ** j * e
         for blk in range(2):
             sel = basis["pair"][:, blk]
             if sel.any():
                 c = 2 * blk
-                pv = _pair_values(basis["m"][sel, blk], basis["w"][sel, blk], x - x0[sel, c])
+                pv = _pair_values(basis["m"][sel, blk], basis["w"][sel, blk], x - x0[sel, c],
+                                  basis["dd"][sel, blk])
                 g[sel, :, c] = pv[0].T
                 g[sel, :, c + 1] = pv[1].T
     return g
 
 
 def _det_initial(basis):
-    """det of the unshifted basis' initial data (Vandermonde without paired factors)."""
+    """log|det| and phase of the basis' initial data ``[g_k^(j)(0)]``.
+
+    Unshifted: the Vandermonde determinant of the roots without the factors
+    of paired roots (a pair is ``[e_a, e_b]`` times a matrix of determinant
+    ``-1/(r_a - r_b)``); each shift x0 multiplies by ``exp(-r x0)``.
+    """
     r = basis["roots"]
     pair = basis["pair"]
     det = np.ones(r.shape[0], dtype=complex)
@@ -235,16 +393,52 @@ def _det_initial(basis):
             elif (i, k) == (2, 3):
                 f = np.where(pair[:, 1], 1, f)
             det = det * f
-    return det
+    shift = np.sum(r * basis["x0"], axis=1)
+    with np.errstate(divide="ignore"):
+        return np.log(np.abs(det)) - shift.real, det / np.abs(det) * np.exp(-1j * shift.imag)
 
 
-def _stiffness_basis(z, p, a2, b2, want_char=False):
-    basis = _basis(a2, b2)
-    sig = basis["sigma"]
-    g0 = _values(basis, 0.0)
-    g1 = _values(basis, 1.0)
+def _basis_values(z, p, a2, b2, kind):
+    """G(0), G(1) (n, 4, 4) of the chosen basis and log|det|, phase of G(0)."""
+    n = z.shape[0]
+    g0 = np.empty((n, 4, 4), dtype=complex)
+    g1 = np.empty((n, 4, 4), dtype=complex)
+    logdc = np.empty(n)
+    phdc = np.empty(n, dtype=complex)
+    for code in (1, 2, 3):
+        sel = kind == code
+        if not sel.any():
+            continue
+        if code == 1:
+            basis = _basis_general(a2[sel], b2[sel])
+        elif code == 2:
+            basis = _basis_split(z[sel], p[sel], a2[sel], b2[sel])
+        else:
+            basis = _basis_zpair(z[sel], p[sel])
+        g0[sel] = _values(basis, 0.0)
+        g1[sel] = _values(basis, 1.0)
+        logdc[sel], phdc[sel] = _det_initial(basis)
+    sel = kind == 4
+    if sel.any():
+        mm, ww = _mw(z[sel], p[sel])
+        g0[sel] = _product_values(mm, ww, 0.0)
+        g1[sel] = _product_values(mm, ww, 1.0)
+        det = 4 * (mm - ww)                       # = 4 sqrt(-z)
+        logdc[sel], phdc[sel] = np.log(np.abs(det)), det / np.abs(det)
+    return g0, g1, logdc, phdc
+
+
+def _sigma(a2, b2):
+    return np.maximum(1.0, np.sqrt(np.maximum(np.abs(a2), np.abs(b2))))
+
+
+def _stiffness_basis(z, p, a2, b2, kind, want_char=False):
+    """K = A B**-1 in a conditioned basis, and optionally (phase, log|Delta|)."""
+    g0, g1, logdc, phdc = _basis_values(z, p, a2, b2, kind)
+    sig = _sigma(a2, b2)
     s1, s2, s3 = sig[:, None], sig[:, None] ** 2, sig[:, None] ** 3
     pp = p[:, None]
+    # rows scaled so every entry is O(1): v, theta/sigma, forces/sigma**3, moments/sigma**2
     bmat = np.stack([g0[:, 0], g0[:, 1] / s1, g1[:, 0], g1[:, 1] / s1], 1)
     amat = np.stack([(g0[:, 3] + pp * g0[:, 1]) / s3, -g0[:, 2] / s2,
                      -(g1[:, 3] + pp * g1[:, 1]) / s3, g1[:, 2] / s2], 1)
@@ -259,20 +453,17 @@ def _stiffness_basis(z, p, a2, b2, want_char=False):
     k = sf[:, :, None] * kt * sd[:, None, :]
     if not want_char:
         return k, None
-    # Delta = det B_G / det C_G, C_G the initial data of the shifted basis
-    dc = _det_initial(basis)
-    shift = np.sum(basis["roots"] * basis["x0"], axis=1)
-    with np.errstate(divide="ignore"):
+    # Delta = det B_G / det G(0) (B_G = B_fundamental G(0))
+    with np.errstate(divide="ignore", invalid="ignore"):
         logabs = (np.log(np.abs(det_b)) + np.sum(np.log(nu), axis=1) + 2 * np.log(sig)
-                  - np.log(np.abs(dc)) + shift.real)
-    phase = det_b / np.abs(det_b) * np.abs(dc) / dc * np.exp(1j * shift.imag)
+                  - logdc)
+        phase = det_b / np.abs(det_b) / phdc
     return k, (phase, logabs)
 
 
 def _split(z, p):
     a2, b2 = _roots(z, p)
-    series = np.maximum(np.abs(a2), np.abs(b2)) <= _R_SERIES ** 2
-    return a2, b2, series
+    return a2, b2, _classify(z, p, a2, b2)
 
 
 # --------------------------------------------------------------------------
@@ -299,13 +490,14 @@ def beam_column_stiffness(z, p):
         the clamped-clamped frequencies (zeros of :func:`beam_column_char`).
     """
     (zf, pf), shape, is_real = prepare(z, p)
-    a2, b2, series = _split(zf, pf)
+    a2, b2, kind = _split(zf, pf)
+    series = kind == 0
     k = np.empty((zf.shape[0], 4, 4), dtype=complex)
     if series.any():
         k[series] = _stiffness_from_phi(_phi_series(zf[series], pf[series]), pf[series])[0]
     rest = ~series
     if rest.any():
-        k[rest] = _stiffness_basis(zf[rest], pf[rest], a2[rest], b2[rest])[0]
+        k[rest] = _stiffness_basis(zf[rest], pf[rest], a2[rest], b2[rest], kind[rest])[0]
     k = 0.5 * (k + np.swapaxes(k, 1, 2))
     return finish(k, shape, is_real)
 
@@ -334,7 +526,8 @@ def beam_column_char(z, p):
         ``log |Delta|``, without overflow.
     """
     (zf, pf), shape, is_real = prepare(z, p)
-    a2, b2, series = _split(zf, pf)
+    a2, b2, kind = _split(zf, pf)
+    series = kind == 0
     sign = np.empty_like(zf)
     logabs = np.empty(zf.shape)
     if series.any():
@@ -342,7 +535,8 @@ def beam_column_char(z, p):
         sign[series], logabs[series] = sign_logabs(delta, is_real)
     rest = ~series
     if rest.any():
-        _, (ph, la) = _stiffness_basis(zf[rest], pf[rest], a2[rest], b2[rest], True)
+        _, (ph, la) = _stiffness_basis(zf[rest], pf[rest], a2[rest], b2[rest], kind[rest],
+                                       True)
         sign[rest] = np.sign(ph.real) if is_real else ph
         logabs[rest] = la
     return finish(sign, shape, is_real), logabs.reshape(shape)
@@ -371,18 +565,19 @@ def beam_column_transfer(z, p):
         ``exp(|Re alpha| + |Im beta|)`` and are ill-conditioned beyond.
     """
     (zf, pf), shape, is_real = prepare(z, p)
-    a2, b2, series = _split(zf, pf)
+    a2, b2, kind = _split(zf, pf)
+    series = kind == 0
     n = zf.shape[0]
     phi = np.empty((n, 4, 4), dtype=complex)
     if series.any():
         phi[series] = _phi_series(zf[series], pf[series])
     rest = ~series
     if rest.any():
-        basis = _basis(a2[rest], b2[rest])
-        sig = basis["sigma"]
+        g0, g1, _, _ = _basis_values(zf[rest], pf[rest], a2[rest], b2[rest], kind[rest])
+        sig = _sigma(a2[rest], b2[rest])
         sj = sig[:, None] ** np.arange(4)[None, :]          # (n, 4)
-        g0 = _values(basis, 0.0) / sj[:, :, None]
-        g1 = _values(basis, 1.0) / sj[:, :, None]
+        g0 = g0 / sj[:, :, None]
+        g1 = g1 / sj[:, :, None]
         nu = np.max(np.abs(g0), axis=1)
         nu = np.where(nu > 0, nu, 1.0)
         y, _ = solve_small(np.swapaxes(g0 / nu[:, None, :], 1, 2),

@@ -82,20 +82,87 @@ def _numerators_series(z):
     return [horner(_S[k], z) for k in ("n11", "n12", "n13", "n14", "n22", "n24", "dz")]
 
 
-def _numerators_scaled(z):
-    """Closed forms multiplied by ``exp(-a - |b|)``, ``lam = a + i b``.
+def _entries_closed(z):
+    """Closed-form entries for ``|z| >= 1.5**4``, by branch.
 
-    Returns ``lam`` and the scaled (sC + cS), sS, (s + S), (C - c), (sC - cS),
-    (S - s), 1 - cC. Every product is scaled by the same real factor, which
-    cancels in the ratios, so no entry overflows for any ``|lam|``.
+    Returns ``(k, g, dd, logscale)``: the six independent stiffness entries
+    ``k11, k12, k13, k14, k22, k24``, the six flexibility entries
+    ``g11, g12, g13, g14, g22, g24``, the scaled ``1 - cC`` and the log of
+    the scale, ``1 - cC = dd * exp(logscale)``.
+
+    Every product is multiplied by one common scale factor (it cancels in
+    all ratios), so nothing overflows. Branches:
+
+    * near the negative real axis (``|Im u| <= 1``): ``lam = u (1 + i)``,
+      ``u = (-z/4)**0.25``, with every entry written as a *real* function of
+      ``u`` (scaled by ``exp(-2u)``);
+    * near the positive real axis (``|Im lam| <= 20``): ``cos, sin`` of
+      ``lam = z**0.25`` unscaled, ``cosh, sinh`` scaled by ``exp(-lam)``;
+    * elsewhere: all four functions scaled by ``exp(-|Re lam| - |Im lam|)``.
+
+    On the real axis the first two branches use real intermediates only
+    (no ``exp(+-i lam)`` pair whose imaginary parts cancel): that is what
+    keeps a complex-step derivative ``Im K(z + i h) / h`` exact there.
     """
-    lam, d, _ = refined_fourth_root(z)
-    c, s, eb = scaled_trig(lam)
-    ch, sh, ea = scaled_hyp(lam)
-    # move the argument by the root's rounding error d (first order suffices)
-    c, s, ch, sh = c - d * s, s + d * c, ch + d * sh, sh + d * ch
-    return lam, [s * ch + c * sh, s * sh, s * ea + sh * eb, ch * eb - c * ea,
-                 s * ch - c * sh, sh * eb - s * ea, ea * eb - c * ch]
+    n = z.shape[0]
+    k = np.empty((6, n), dtype=complex)
+    g = np.empty((6, n), dtype=complex)
+    dd = np.empty(n, dtype=complex)
+    logscale = np.empty(n, dtype=complex)
+    lam, d, l2 = refined_fourth_root(z)
+    u, du, u2 = refined_fourth_root(-z / 4)  # exact division by 4
+    # |Im u| <= 1: the real-u formulas combine c**2, s**2 ~ exp(2 |Im u|)
+    neg = (z.real < 0) & (np.abs(u.imag) <= 1)
+    pos = ~neg & (np.abs(lam.imag) <= 20)
+    gen = ~pos & ~neg
+    with np.errstate(under="ignore", divide="ignore", invalid="ignore"):
+        for sel, branch in ((pos, "pos"), (gen, "gen")):
+            if not sel.any():
+                continue
+            la, dl, q2 = lam[sel], d[sel], l2[sel]
+            if branch == "pos":
+                c, s = np.cos(la), np.sin(la)
+                e = np.exp(-la)
+                ch, sh, ea, eb = 0.5 * (1 + e * e), 0.5 * (1 - e * e), e, 1.0
+                logscale[sel] = la
+            else:
+                c, s, eb = scaled_trig(la)
+                ch, sh, ea = scaled_hyp(la)
+                logscale[sel] = la.real + np.abs(la.imag)
+            # move the argument by the root's rounding error dl (first order suffices)
+            c, s, ch, sh = c - dl * s, s + dl * c, ch + dl * sh, sh + dl * ch
+            n11, n12, n13 = s * ch + c * sh, s * sh, s * ea + sh * eb
+            n14, n22, n24 = ch * eb - c * ea, s * ch - c * sh, sh * eb - s * ea
+            dd[sel] = den = ea * eb - c * ch
+            q3 = q2 * la
+            k[:, sel] = [q3 * n11 / den, q2 * n12 / den, -q3 * n13 / den,
+                         q2 * n14 / den, la * n22 / den, la * n24 / den]
+            g[:, sel] = [-n22 / (q3 * den), n12 / (q2 * den), n24 / (q3 * den),
+                         n14 / (q2 * den), -n11 / (la * den), -n13 / (la * den)]
+        if neg.any():
+            # cos(lam) = cC - i sS, sin = sC + i cS, cosh = cC + i sS,
+            # sinh = cS + i sC (c, s, C, S of u); lam**2 = 2 i u**2.
+            uu, dv, q2 = u[neg], du[neg], u2[neg]
+            c, s = np.cos(uu), np.sin(uu)
+            e = np.exp(-uu)
+            ch, sh = 0.5 * (1 + e * e), 0.5 * (1 - e * e)   # cosh, sinh * exp(-u)
+            c, s, ch, sh = c - dv * s, s + dv * c, ch + dv * sh, sh + dv * ch
+            e2 = e * e                                    # scale exp(-2u)
+            logscale[neg] = 2 * uu
+            den = e2 - (c * c * ch * ch + s * s * sh * sh)  # 1 - cos(lam) cosh(lam)
+            dd[neg] = den
+            a1 = s * c * e2 + ch * sh          # (sc + CS)
+            a2 = s * s * ch * ch + c * c * sh * sh
+            a3 = (s * ch + c * sh) * e         # (sC + cS)
+            a4 = s * sh * e                    # sS
+            a5 = s * c * e2 - ch * sh          # (sc - CS)
+            a6 = (c * sh - s * ch) * e         # (cS - sC)
+            q3 = q2 * uu
+            k[:, neg] = [-4 * q3 * a1 / den, -2 * q2 * a2 / den, 4 * q3 * a3 / den,
+                         -4 * q2 * a4 / den, 2 * uu * a5 / den, 2 * uu * a6 / den]
+            g[:, neg] = [a5 / (2 * q3 * den), a2 / (2 * q2 * den), -a6 / (2 * q3 * den),
+                         a4 / (q2 * den), -a1 / (uu * den), -a3 / (uu * den)]
+    return k, g, dd, logscale
 
 
 def _assemble(k11, k12, k13, k14, k22, k24):
@@ -130,17 +197,12 @@ def bending_stiffness(z):
     """
     (zf,), shape, is_real = prepare(z)
     small = _small(zf)
-    n = zf.shape[0]
-    ent = np.empty((6, n), dtype=complex)
-    with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
+    ent = np.empty((6, zf.shape[0]), dtype=complex)
+    with np.errstate(divide="ignore", invalid="ignore"):
         n11, n12, n13, n14, n22, n24, dz = _numerators_series(zf[small])
         ent[:, small] = [n11 / dz, n12 / dz, -n13 / dz, n14 / dz, n22 / dz, n24 / dz]
-        zb = zf[~small]
-        lam, (m11, m12, m13, m14, m22, m24, dd) = _numerators_scaled(zb)
-        l2 = np.sqrt(zb)  # lam**2, rounded once
-        l3 = l2 * lam
-        ent[:, ~small] = [l3 * m11 / dd, l2 * m12 / dd, -l3 * m13 / dd, l2 * m14 / dd,
-                          lam * m22 / dd, lam * m24 / dd]
+    if (~small).any():
+        ent[:, ~small] = _entries_closed(zf[~small])[0]
     return finish(_assemble(*ent), shape, is_real)
 
 
@@ -173,18 +235,14 @@ def bending_admittance(z):
     small = _small(zf)
     n = zf.shape[0]
     ent = np.empty((6, n), dtype=complex)
-    with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):
         zs = zf[small]
         n11, n12, n13, n14, n22, n24, dz = _numerators_series(zs)
         den = zs * dz
         # order: g11, g12, g13, g14, g22, g24
         ent[:, small] = [-n22 / den, n12 / den, n24 / den, n14 / den, -n11 / den, -n13 / den]
-        zb = zf[~small]
-        lam, (m11, m12, m13, m14, m22, m24, dd) = _numerators_scaled(zb)
-        l2 = np.sqrt(zb)
-        l3 = l2 * lam
-        ent[:, ~small] = [-m22 / (l3 * dd), m12 / (l2 * dd), m24 / (l3 * dd),
-                          m14 / (l2 * dd), -m11 / (lam * dd), -m13 / (lam * dd)]
+    if (~small).any():
+        ent[:, ~small] = _entries_closed(zf[~small])[1]
     g11, g12, g13, g14, g22, g24 = ent
     g = np.empty((n, 4, 4), dtype=complex)
     rows = [[g11, g12, g13, g14],
@@ -222,13 +280,15 @@ def bending_char(z):
     logabs = np.empty(zf.shape)
     sign[small], logabs[small] = sign_logabs(horner(_S["char"], zf[small]), is_real)
     zb = zf[~small]
-    with np.errstate(under="ignore"):
-        lam, parts = _numerators_scaled(zb)
-    dd = parts[-1]
-    # Delta = dd * exp(a + |b|) / (2 z)
-    sg, la = sign_logabs(dd / zb, is_real)
-    sign[~small] = sg
-    logabs[~small] = la + lam.real + np.abs(lam.imag) - np.log(2.0)
+    if zb.size:
+        _, _, dd, logscale = _entries_closed(zb)
+        # Delta = dd * exp(logscale) / (2 z)
+        v = dd / zb
+        if not is_real:
+            v = v * np.exp(1j * logscale.imag)
+        sg, la = sign_logabs(v, is_real)
+        sign[~small] = sg
+        logabs[~small] = la + logscale.real - np.log(2.0)
     return finish(sign, shape, is_real), logabs.reshape(shape)
 
 
@@ -299,10 +359,18 @@ def bending_transfer(z):
     u[:, small] = [horner(_S[k], zf[small]) for k in ("u0", "u1", "u2", "u3")]
     zb = zf[~small]
     lam, d, l2 = refined_fourth_root(zb)
-    c, s, ch, sh = np.cos(lam), np.sin(lam), np.cosh(lam), np.sinh(lam)
-    c, s, ch, sh = c - d * s, s + d * c, ch + d * sh, sh + d * ch
-    u[:, ~small] = [(ch + c) / 2, (sh + s) / (2 * lam), (ch - c) / (2 * l2),
-                    (sh - s) / (2 * l2 * lam)]
+    r, dr, r2 = refined_fourth_root(-zb / 4)
+    # on the negative axis lam = r (1 + i): write the U's as real functions of r
+    neg = (zb.real < 0) & (np.abs(r.imag) <= 1)
+    x = np.where(neg, r, lam)
+    dx = np.where(neg, dr, d)
+    c, s, ch, sh = np.cos(x), np.sin(x), np.cosh(x), np.sinh(x)
+    c, s, ch, sh = c - dx * s, s + dx * c, ch + dx * sh, sh + dx * ch
+    u[:, ~small] = np.where(
+        neg, [c * ch, (c * sh + s * ch) / (2 * r), s * sh / (2 * r2),
+              (s * ch - c * sh) / (4 * r2 * r)],
+        [(ch + c) / 2, (sh + s) / (2 * lam), (ch - c) / (2 * l2),
+         (sh - s) / (2 * l2 * lam)])
     u0, u1, u2, u3 = u
     phi = np.empty((zf.shape[0], 4, 4), dtype=complex)
     rows = [[u0, u1, u2, u3],

@@ -18,7 +18,7 @@ from typing import Callable
 
 import numpy as np
 
-from . import axial_load, bending, rod
+from . import axial_load, bending, cantilever, rod
 from .base import DOF_NAMES, Element, ElementError, Field, Group, rotation_matrix
 
 LOCAL_ROTATIONS = {"rx": 3, "ry": 4, "rz": 5}
@@ -125,6 +125,8 @@ class LineElement(Element):
     def _releases(self) -> frozenset:
         spec = self.values.get("release") or {}
         out = set()
+        if "_free_end" in self.values:  # a dangling end: every DOF there is condensed
+            out.update(6 * self.values["_free_end"] + np.arange(6))
         for end, what in spec.items():
             base = 0 if end == "start" else 6
             names = RELEASE_WORDS.get(what, what) if isinstance(what, str) else what
@@ -202,32 +204,48 @@ class LineGroup(Group):
         lam = np.array([e.lam for e in elements])
         self.lam = lam[:, kept_local, :]  # (n, t, d)
 
-    def _behaviour(self, part, w2):
-        """Dimensional (n, k, k) matrix of one behaviour and its released block."""
-        b, stiff, zfac, p, keep, drop = part
-        z = np.asarray(w2) * zfac
-        k = KERNELS[b.kernel](z, p)
+    def _scale(self, part, k, idx):
+        """Dimensional form of kernel matrices restricted to kernel DOFs idx."""
+        b, stiff, _, _, _, _ = part
         L = self.length
         if b.order == 4:
-            scale = np.stack([np.ones_like(L), L, np.ones_like(L), L], -1)
+            scale = np.stack([np.ones_like(L), L, np.ones_like(L), L], -1)[:, idx]
             k = k * (stiff / L**3)[:, None, None] * scale[:, :, None] * scale[:, None, :]
         else:
             k = k * (stiff / L)[:, None, None]
-        sg = np.array(b.signs, float)
-        k = k * sg[:, None] * sg[None, :]
-        return k, keep, drop
+        sg = np.array(b.signs, float)[idx]
+        return k * sg[:, None] * sg[None, :]
+
+    @staticmethod
+    def _mode(part):
+        """How a behaviour is condensed: plain, numeric, free_rod or free_end."""
+        b, _, _, p, keep, drop = part
+        if not drop:
+            return "plain"
+        if b.kernel == "rod" and not keep:
+            return "free_rod"
+        if b.kernel == "bending" and p is None and drop in ([0, 1], [2, 3]):
+            return "free_end"
+        return "numeric"
+
+    def _blocks(self, part, w2):
+        """Dimensional (kept, kept) matrices and the released block (or None)."""
+        b, _, zfac, p, keep, drop = part
+        z = np.asarray(w2) * zfac
+        mode = self._mode(part)
+        if mode == "free_end":
+            held = 0 if drop == [2, 3] else 1
+            return self._scale(part, cantilever.free_end_stiffness(z, held), keep), None
+        k = self._scale(part, KERNELS[b.kernel](z, p), list(range(len(b.dofs))))
+        kaa = k[:, keep][:, :, keep]
+        if mode != "numeric":
+            return kaa, None
+        kab, kbb = k[:, keep][:, :, drop], k[:, drop][:, :, drop]
+        return kaa - kab @ np.linalg.solve(kbb, np.swapaxes(kab, 1, 2)), kbb
 
     def local_matrices(self, w2):
         """(n, t, t) condensed local matrices on the kept local DOFs."""
-        blocks = []
-        for part in self.parts:
-            k, keep, drop = self._behaviour(part, w2)
-            kaa = k[:, keep][:, :, keep]
-            if drop and keep:
-                kab = k[:, keep][:, :, drop]
-                kbb = k[:, drop][:, :, drop]
-                kaa = kaa - kab @ np.linalg.solve(kbb, np.swapaxes(kab, 1, 2))
-            blocks.append(kaa)
+        blocks = [self._blocks(part, w2)[0] for part in self.parts]
         n = len(self.elements)
         t = sum(b.shape[1] for b in blocks)
         out = np.zeros((n, t, t), dtype=np.result_type(*blocks))
@@ -243,46 +261,54 @@ class LineGroup(Group):
         return np.einsum("nti,ntu,nuj->nij", self.lam, k, self.lam)
 
     def count(self, w2):
+        """J0 of the members as condensed: clamped count + released-block negatives."""
         total = 0
         for part in self.parts:
-            b, stiff, zfac, p, keep, drop = part
+            b, _, zfac, p, _, _ = part
             z = float(w2) * zfac
+            mode = self._mode(part)
+            if mode == "free_end":
+                total += int(np.sum(cantilever.free_end_count(z)))
+                continue
             total += int(np.sum(_count(b.kernel, z, p)))
-            if self._free_rod(part):
+            if mode == "free_rod":
                 # free-free rod: its frequencies n*pi coincide with the clamped
                 # ones, plus the rigid mode at 0 (below any omega > 0)
                 total += len(zfac) if w2 > 0 else 0
-            elif drop:
-                k, _, _ = self._behaviour(part, w2)
-                kbb = k[:, drop][:, :, drop]
+            elif mode == "numeric":
+                kbb = self._blocks(part, w2)[1]
                 total += int(np.sum(np.linalg.eigvalsh(kbb) < 0))
         return total
 
     def char(self, w2):
+        """Characteristic function of the members as condensed, (sign, logabs)."""
         sign, logabs = 1.0, 0.0
         for part in self.parts:
-            b, stiff, zfac, p, keep, drop = part
+            b, stiff, zfac, p, _, _ = part
             z = np.asarray(w2) * zfac
-            sg, la = _char(b.kernel, z, p)
+            mode = self._mode(part)
+            if mode == "free_end":
+                sg, la = cantilever.free_end_char(z)
+            else:
+                sg, la = _char(b.kernel, z, p)
             sign = sign * np.prod(sg)
             logabs += float(np.sum(la))
-            if self._free_rod(part):
+            if b.kernel == "bending" and np.isrealobj(z) and np.all(z > 0):
+                # divide out the smooth, positive growth e^lambda of the
+                # characteristic function: the zeros stay, the root finder sees
+                # a nearly trigonometric function instead of an exponential
+                logabs -= float(np.sum(z**0.25))
+            if mode == "free_rod":
                 # det of the free-free block is -(mu * stiffness / L)^2 exactly;
                 # computed from the entries it would cancel near the poles
                 z = np.broadcast_to(z, zfac.shape)
                 sign = sign * np.prod(-np.sign(z) if np.isrealobj(z) else -z / np.abs(z))
                 logabs += float(np.sum(np.log(np.abs(z)) + 2 * np.log(stiff / self.length)))
-            elif drop:
-                k, _, _ = self._behaviour(part, w2)
-                det = np.linalg.det(k[:, drop][:, :, drop])
+            elif mode == "numeric":
+                det = np.linalg.det(self._blocks(part, w2)[1])
                 sign = sign * np.prod(det / np.abs(det))
                 logabs += float(np.sum(np.log(np.abs(det))))
         return sign, logabs
-
-    @staticmethod
-    def _free_rod(part):
-        b, _, _, _, keep, _ = part
-        return b.kernel == "rod" and not keep
 
     def touched(self):
         return np.einsum("nti,ntj->nij", self.lam, self.lam)

@@ -34,13 +34,22 @@ def _small(z):
 
 
 def _scaled(z):
-    """mu and cos mu, sin mu times exp(-|Im mu|) (no overflow), exp(-|Im mu|).
+    """mu, cos mu and sin mu times a scale, and the scale.
+
+    The scale is 1 for ``|Im mu| <= 20``, else ``exp(-|Im mu|)`` (no overflow).
 
     The argument error of the rounded root (|mu| eps, dominant near the poles
     at large |mu|) is removed to first order with the refined root.
     """
     mu, dmu = refined_sqrt(z)
     c, s, eb = scaled_trig(mu)
+    # Near the positive axis use cos/sin directly: the scaled pair
+    # exp(+-i mu) carries the value in cancelling imaginary parts, which
+    # would swamp a complex-step derivative for real z.
+    near = np.abs(mu.imag) <= 20
+    c = np.where(near, np.cos(np.where(near, mu, 0)), c)
+    s = np.where(near, np.sin(np.where(near, mu, 0)), s)
+    eb = np.where(near, 1.0, eb)
     return mu, c - dmu * s, s + dmu * c, eb
 
 

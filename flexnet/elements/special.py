@@ -27,7 +27,8 @@ import numpy as np
 
 __all__ = [
     "prepare", "finish", "real_only", "horner", "taylor", "mul_series", "z_series",
-    "to_float", "fourth_root", "sqrt_residual", "refined_sqrt", "refined_fourth_root",
+    "to_float", "fourth_root", "sqrt_residual", "quadratic_residual", "refined_sqrt",
+    "refined_fourth_root",
     "scaled_trig", "scaled_hyp", "cosh_sinhc_sq", "sign_logabs", "solve_small",
 ]
 
@@ -211,6 +212,24 @@ def sqrt_residual(w, s):
     re = t2 + (((e1 + e2) - a2e) + b2e)
     t3, e3 = _two_sum(w.imag, -2.0 * ab)
     im = t3 + (e3 - 2.0 * abe)
+    return re + 1j * im
+
+
+def quadratic_residual(w, p, z):
+    """``w**2 + p w - z`` with the real part accurate to ``~eps**2`` of its terms.
+
+    For (nearly) real arrays stored as complex: the real part is summed
+    error-free (two-products and two-sums), the imaginary part (which only
+    carries a complex-step perturbation) plainly. Used for one Newton step on
+    the characteristic roots ``w = r**2`` of the beam-column.
+    """
+    wr, pr, zr = w.real, p.real, z.real
+    a, ae = _two_prod(wr, wr)
+    b, be = _two_prod(pr, wr)
+    t1, e1 = _two_sum(a, b)
+    t2, e2 = _two_sum(t1, -zr)
+    re = t2 + (((e1 + e2) + ae) + be)
+    im = (2 * wr + pr) * w.imag + p.imag * wr - z.imag
     return re + 1j * im
 
 

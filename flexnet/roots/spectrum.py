@@ -19,7 +19,7 @@ from scipy.optimize import brentq
 
 from ..errors import AnalysisError
 
-RTOL = 1e-13  # relative width of the final bracket of each root
+RTOL = 1e-12  # relative width of the final bracket of each root
 
 
 @dataclass(frozen=True)
@@ -104,7 +104,7 @@ class Spectrum:
             hi *= 2.0
             if hi > 1e12 * self.omega_ref:
                 raise AnalysisError("could not bracket the requested number of roots")
-        self._extend(hi)
+        self._extend(hi, need=n)
         out, total = [], 0
         for r in self.roots:
             if total >= n:
@@ -118,51 +118,76 @@ class Spectrum:
         self._extend(omega_max * (1 + 4 * self.rtol))
         return [r for r in self.roots if r.omega <= omega_max]
 
+    def seed(self, omegas):
+        """Sample at ``omegas`` before solving, e.g. where roots are expected
+        to be separated (interlacing): cheap isolation."""
+        for w in omegas:
+            if w > self._done:
+                self.count(float(w))
+
     # -- isolation and refinement ------------------------------------------
-    def _extend(self, hi):
+    def _extend(self, hi, need=None):
+        """Find the roots in (done, hi] in ascending order; with ``need``, stop
+        once the spectrum holds that many (counting multiplicity)."""
         if hi <= self._done:
             return
-        lo = self._done
-        if self.count(hi) > self.count(lo):
-            for root in self._solve(lo, hi):
-                self.roots.append(root)
-        self._done = hi
-
-    def _solve(self, lo, hi):
-        """Roots in (lo, hi], in ascending order."""
-        stack = [(lo, hi)]
-        found = []
+        have = sum(r.multiplicity for r in self.roots)
+        inside = sorted(w for w in self._samples if self._done < w < hi)
+        points = [self._done] + inside + [hi]
+        # a stack whose top is the leftmost interval: roots come out in order
+        stack = [(a, b, 0) for a, b in zip(points, points[1:])][::-1]
         while stack:
-            a, b = stack.pop()
+            a, b, tries = stack.pop()
+            if need is not None and have >= need:
+                return  # self._done stays at the last root's bracket
             ja, jb = self.count(a), self.count(b)
             k = jb - ja
             if k == 0:
+                self._done = b
+                continue
+            if k > 1 and tries < 4 and b - a > 1e-6 * b:
+                # several roots: bisect to separate them; after a few halvings
+                # that do not split, treat them as one k-fold (repeated) root
+                c = 0.5 * (a + b)
+                jc = self.count(c)
+                t = 0 if ja < jc < jb else tries + 1
+                stack += [(c, b, t), (a, c, t)]
                 continue
             try:
                 x, left, right = self._refine(a, b, ja, jb)
             except _Split as split:
-                c = split.omega
-                stack.append((a, c))
-                stack.append((c, b))
+                stack += [(split.omega, b, 0), (a, split.omega, 0)]
                 continue
             width = max(self.rtol * x, 1e-300)
             if right - left > 2.5 * width:
                 # close the bracket tightly around x so the count certifies it
                 left, right = max(left, x - width), min(right, x + width)
             jl, jr = self.count(left), self.count(right)
+            rest = [(right, b, 0)] if jr < jb else []
             if jl > ja:
-                stack.append((a, left))
-            if jr < jb:
-                stack.append((right, b))
+                stack += rest + [(a, left, 0)]  # a root below x: do it first
+                continue
             if jr > jl:
-                found.append(Root(0.5 * (left + right), jr - jl, left, right))
-        found.sort(key=lambda r: r.omega)
-        return found
+                omega = x if left <= x <= right else 0.5 * (left + right)
+                self.roots.append(Root(omega, jr - jl, left, right))
+                have += jr - jl
+            self._done = right
+            stack += rest
+        self._done = hi
 
     def _refine(self, a, b, ja, jb):
         """Refine the k = jb - ja roots in (a, b]: (estimate, lo, hi) with
-        count(lo) == ja and count(hi) == jb, or raise _Split."""
+        count(lo) == ja and count(hi) == jb, or raise _Split.
+
+        Brent's method on g = sign * |F|^(1/k) / prod |x - r|^(m/k), the sign
+        from the count and the product over known roots r next to the
+        interval: deflating them keeps g away from zero at an endpoint that
+        closes a neighbouring root's bracket, where interpolation would stall.
+        """
         k = jb - ja
+        span = b - a
+        near = [(r.omega, r.multiplicity) for r in self.roots
+                if a - span <= r.omega <= a or b <= r.omega <= b + span]
         ref = 0.5 * (self._sample(a).logabs + self._sample(b).logabs)
         if not np.isfinite(ref):
             ref = 0.0
@@ -176,20 +201,23 @@ class Spectrum:
                 bracket[0] = max(bracket[0], x)
             else:
                 bracket[1] = min(bracket[1], x)
-            mag = np.exp(np.clip((s.logabs - ref) / k, -700.0, 700.0))
-            if not np.isfinite(mag):
-                mag = 1e300
+            log = s.logabs - ref - sum(m * np.log(abs(x - r)) for r, m in near if x != r)
+            mag = np.exp(np.clip(log / k, -700.0, 700.0))
             return mag if s.count <= ja else -mag
 
+        best = None
         if b - a > self.rtol * b:
             try:
-                brentq(g, a, b, xtol=1e-300, rtol=max(self.rtol, 4.5e-16), maxiter=300)
+                best = brentq(g, a, b, xtol=1e-300, rtol=max(self.rtol, 4.5e-16), maxiter=300)
             except RuntimeError:
                 pass
             while bracket[1] - bracket[0] > 2.5 * self.rtol * bracket[1]:
                 g(0.5 * (bracket[0] + bracket[1]))  # bisection fallback
         lo, hi = bracket
-        return 0.5 * (lo + hi), lo, hi
+        # Brent's estimate is usually far better than the bracket's midpoint;
+        # the bracket is what the count certifies
+        x = best if best is not None and lo <= best <= hi else 0.5 * (lo + hi)
+        return x, lo, hi
 
 
 def reference_frequency(system) -> float:
