@@ -51,15 +51,19 @@ def _parser():
     p.add_argument("--version", action="version", version=f"flexnet {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    a = sub.add_parser("analyze", help="exact poles, zeros and natural frequencies of a port")
+    for name, (help_text, add_arguments, _) in COMMANDS.items():
+        add_arguments(sub.add_parser(name, help=help_text))
+    return p
+
+
+def add_spec_arguments(a, count_help="how many poles and how many zeros to report (default 10)"):
+    """The arguments every spec command shares: SPEC, --set, --port, --count, --json."""
     a.add_argument("spec", help="structure spec (YAML)")
     a.add_argument("--set", action="append", metavar="NAME=VALUE", default=[],
                    help="override a spec parameter (repeatable)")
     a.add_argument("--port", help="port name (default: the spec's first)")
-    a.add_argument("--count", type=_positive_int, default=10,
-                   help="how many poles and how many zeros to report (default 10)")
+    a.add_argument("--count", type=_positive_int, default=10, help=count_help)
     a.add_argument("--json", action="store_true", help="print one JSON object")
-    return p
 
 
 def _fmt(x):
@@ -86,9 +90,11 @@ def _table(res, model, args, seconds):
     lines.append("")
     lines.append("natural frequencies of the free structure:")
     lines.append(f"{'':>4}  {'omega':>20}  {'mult':>4}  {'participation':>14}")
-    cancelled = {m.omega for m in res.cancelled}
     for i, m in enumerate(res.natural_frequencies):
-        note = "  cancelled in G" if m.omega in cancelled else ""
+        note = ""
+        if m.cancelled:
+            note = ("  cancelled in G" if m.cancelled == m.multiplicity
+                    else f"  {m.cancelled} of {m.multiplicity} cancelled in G")
         lines.append(f"{i + 1:>4}  {_fmt(m.omega):>20}  {m.multiplicity:>4}  "
                      f"{m.participation:>14.6g}{note}")
     for w in res.warnings:
@@ -117,6 +123,14 @@ def _analyze(args):
     return 0
 
 
+# name -> (help, add_arguments(parser), run(args) -> exit code); a capability
+# adds its subcommand here, its code lives in its own module
+COMMANDS = {
+    "analyze": ("exact poles, zeros and natural frequencies of a port", add_spec_arguments,
+                _analyze),
+}
+
+
 def main(argv=None) -> int:
     """Run the command line; returns the exit code."""
     parser = _parser()
@@ -125,7 +139,7 @@ def main(argv=None) -> int:
     except SystemExit as exc:  # argparse has printed its usage message
         return int(exc.code or 0)
     try:
-        return {"analyze": _analyze}[args.command](args)
+        return COMMANDS[args.command][2](args)
     except SpecError as exc:
         print(str(exc), file=sys.stderr)
         return 2

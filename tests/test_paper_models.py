@@ -101,6 +101,31 @@ def test_membrane_rigid_frame(r):
         assert G(s) == pytest.approx(ref.rigid_frame_tf(r, s), rel=1e-10)
 
 
+def boom_antiphase(sigma, T, omega_max):
+    """Frequencies at which the two booms of one side bow in opposite directions.
+
+    The tip bar and the shaft then stay still (the booms' forces and moments on
+    them cancel), so each boom is a beam-column clamped at the root and pinned
+    at the tip: y'''' + T y'' - sigma T omega^2 y = 0 on [0, 1] (spec units);
+    y = A (cosh ax - cos bx) + B (sinh(ax)/a - sin(bx)/b) meets y(0) = y'(0) = 0,
+    and y(1) = y''(1) = 0 gives
+    (ch - c)(a sh + b s) - (sh/a - s/b)(a^2 ch + b^2 c) = 0.
+    Each root is a double natural frequency (one per side), invisible to roll.
+    """
+    from scipy.optimize import brentq
+
+    def det(w):
+        q = np.sqrt(T * T + 4 * sigma * T * w * w)
+        a, b = np.sqrt((q - T) / 2), np.sqrt((q + T) / 2)
+        ch, sh, c, s = np.cosh(a), np.sinh(a), np.cos(b), np.sin(b)
+        return ((ch - c) * (a * sh + b * s) - (sh / a - s / b) * (a * a * ch + b * b * c)) / ch
+
+    grid = np.linspace(1e-3, omega_max, 4000)
+    vals = [det(w) for w in grid]
+    return [brentq(det, x, y, xtol=1e-15, rtol=1e-15)
+            for x, y, u, v in zip(grid, grid[1:], vals, vals[1:]) if u * v < 0]
+
+
 FLEX_POINTS = [(0.2, 0.2, 2.0), (0.2, 0.2, 0.5), (0.2, 0.2, 9.0), (0.2, 0.2, 9.8),
                (1.0, 0.5, 5.0), (0.05, 2.0, 1.0)]
 
@@ -113,9 +138,13 @@ def test_membrane_flexible_frame(m, sigma, T):
     np.testing.assert_allclose(poles[1:], ref.flexible_frame_poles(m, sigma, T, N - 1), rtol=RTOL)
     np.testing.assert_allclose(flat(res.zeros), ref.flexible_frame_zeros(m, sigma, T, N),
                                rtol=RTOL)
+    # natural frequencies: roll modes, symmetric modes, and the two booms of a side
+    # bowing against each other (a double root per side pair)
     nat = flat(res.natural_frequencies)
+    anti = boom_antiphase(sigma, T, nat[-1] * 1.01)
     expected = np.sort(np.concatenate([[0.0], ref.flexible_frame_poles(m, sigma, T, N),
-                                       ref.flexible_frame_symmetric(m, sigma, T, N)]))[:len(nat)]
+                                       ref.flexible_frame_symmetric(m, sigma, T, N),
+                                       anti, anti]))[:len(nat)]
     np.testing.assert_allclose(nat, expected, rtol=RTOL)
     assert_interlaced(res)
     G = flexnet.TransferFunction(model, "roll")

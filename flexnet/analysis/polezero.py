@@ -31,11 +31,14 @@ class Mode:
     omega: float
     multiplicity: int
     participation: float | None = None
+    cancelled: int | None = None  # of a natural frequency: modes the port cannot see
 
     def as_dict(self):
         d = {"omega": self.omega, "multiplicity": self.multiplicity}
         if self.participation is not None:
             d["participation"] = self.participation
+        if self.cancelled is not None:
+            d["cancelled"] = self.cancelled
         return d
 
 
@@ -105,8 +108,8 @@ def pole_zero(model, port=None, count=10, participation=None) -> PoleZero:
     port : str, optional
         Port name (default: the spec's first).
     count : int
-        How many poles and how many zeros to report (and natural frequencies,
-        counting multiplicity).
+        How many poles and how many zeros to report; the natural frequencies
+        are those up to the highest of them.
     participation : callable, optional
         ``f(omega) -> float`` giving the port residue at a natural frequency
         (default: from the exact transfer function).
@@ -152,12 +155,15 @@ def pole_zero(model, port=None, count=10, participation=None) -> PoleZero:
                          "separation close to double precision; check with the high-precision path")
     for n in notes:
         warnings.warn(n, PrecisionWarning, stacklevel=2)
+    # natural frequencies over the band of the reported poles and zeros
+    band = max(poles[count - 1][0], zeros[count - 1][0])
     natural, cancelled = [], []
-    total = 0
     for w, k, kc in merged:
-        if k and total < count:
-            natural.append(Mode(w, k, float(residue(w))))
-            total += k
+        if k and w <= band:
+            # k <= k': every mode here is invisible to the port, so its residue is
+            # exactly zero (the computed one is rounding)
+            part = 0.0 if k <= kc else float(residue(w))
+            natural.append(Mode(w, k, part, min(k, kc)))
         if k and kc and w < cut:
             cancelled.append(Mode(w, min(k, kc)))
     return PoleZero(

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .special import (finish, horner, prepare, real_only, refined_sqrt, scaled_trig,
-                      sign_logabs, taylor, to_float, z_series)
+from .special import (finish, horner, prepare, real_only, refined_sqrt, sign_logabs,
+                      taylor, to_float, z_series)
 
 __all__ = ["rod_stiffness", "rod_char", "rod_count", "rod_transfer"]
 
@@ -33,24 +33,43 @@ def _small(z):
     return np.abs(z) < _Z_SERIES
 
 
-def _scaled(z):
-    """mu, cos mu and sin mu times a scale, and the scale.
+def _closed(z):
+    """Closed forms for ``|z| >= 2.25``: ``(d, o, log Delta)`` with ``Delta = sin(mu)/mu``.
 
-    The scale is 1 for ``|Im mu| <= 20``, else ``exp(-|Im mu|)`` (no overflow).
+    Near the positive axis (``|Im mu| <= 20``) ``cos, sin`` directly (real for
+    real ``mu``, as a complex step needs). Elsewhere in terms of
+    ``E = exp(2 i s mu)``, ``s = sign(Im mu)``, ``|E| <= 1``::
 
-    The argument error of the rounded root (|mu| eps, dominant near the poles
-    at large |mu|) is removed to first order with the refined root.
+        cot mu = i s (E + 1) / (E - 1),   1 / sin mu = 2 i s exp(i s mu) / (E - 1)
+
+    which cannot overflow and, unlike ratios of scaled cos/sin, carries a
+    complex-step perturbation of ``mu`` without cancellation (a ratio of
+    scaled cos/sin loses ``|mu| eps`` of it). The argument error of the
+    rounded root (``|mu| eps``, dominant near the poles) is removed to first
+    order with the refined root.
     """
     mu, dmu = refined_sqrt(z)
-    c, s, eb = scaled_trig(mu)
-    # Near the positive axis use cos/sin directly: the scaled pair
-    # exp(+-i mu) carries the value in cancelling imaginary parts, which
-    # would swamp a complex-step derivative for real z.
+    d = np.empty_like(mu)
+    o = np.empty_like(mu)
+    logd = np.empty_like(mu)
     near = np.abs(mu.imag) <= 20
-    c = np.where(near, np.cos(np.where(near, mu, 0)), c)
-    s = np.where(near, np.sin(np.where(near, mu, 0)), s)
-    eb = np.where(near, 1.0, eb)
-    return mu, c - dmu * s, s + dmu * c, eb
+    far = ~near
+    with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
+        m, dm = mu[near], dmu[near]
+        c, s = np.cos(m), np.sin(m)
+        c, s = c - dm * s, s + dm * c
+        d[near] = m * c / s
+        o[near] = -m / s
+        logd[near] = np.log(s / m)
+        m, dm = mu[far], dmu[far]
+        sg = np.where(m.imag > 0, 1.0, -1.0)
+        e2 = np.exp(2j * sg * m) * (1 + 2j * sg * dm)
+        e1 = np.exp(1j * sg * m) * (1 + 1j * sg * dm)
+        d[far] = 1j * sg * m * (e2 + 1) / (e2 - 1)
+        o[far] = -2j * sg * m * e1 / (e2 - 1)
+        # sin mu / mu = s exp(-i s mu) (E - 1) / (2 i mu); log without the overflow
+        logd[far] = np.log(sg * (e2 - 1) / (2j * m)) - 1j * sg * (m + dm)
+    return d, o, logd
 
 
 def rod_stiffness(z):
@@ -78,10 +97,8 @@ def rod_stiffness(z):
         sinc = horner(_SINC, zs)
         d[small] = horner(_COS, zs) / sinc
         o[small] = -1.0 / sinc
-        big = ~small
-        mu, c, s, eb = _scaled(zf[big])
-        d[big] = mu * c / s
-        o[big] = -mu * eb / s
+    if (~small).any():
+        d[~small], o[~small], _ = _closed(zf[~small])
     return finish(d, shape, is_real), finish(o, shape, is_real)
 
 
@@ -109,11 +126,10 @@ def rod_char(z):
     logabs = np.empty(zf.shape)
     v = horner(_SINC, zf[small])
     sign[small], logabs[small] = sign_logabs(v, is_real)
-    with np.errstate(under="ignore"):
-        mu, _, s, _ = _scaled(zf[~small])
-    sg, la = sign_logabs(s / mu, is_real)
-    sign[~small] = sg
-    logabs[~small] = la + np.abs(mu.imag)
+    if (~small).any():
+        logd = _closed(zf[~small])[2]
+        logabs[~small] = logd.real
+        sign[~small] = np.sign(np.cos(logd.imag)) if is_real else np.exp(1j * logd.imag)
     return finish(sign, shape, is_real), logabs.reshape(shape)
 
 
