@@ -34,7 +34,7 @@ def _small(z):
 
 
 def _closed(z):
-    """Closed forms for ``|z| >= 2.25``: ``(d, o, log Delta)`` with ``Delta = sin(mu)/mu``.
+    """Closed forms for ``|z| >= 2.25``: ``d, o, log|Delta|, Delta/|Delta|``, ``Delta = sin(mu)/mu``.
 
     Near the positive axis (``|Im mu| <= 20``) ``cos, sin`` directly (real for
     real ``mu``, as a complex step needs). Elsewhere in terms of
@@ -52,6 +52,7 @@ def _closed(z):
     d = np.empty_like(mu)
     o = np.empty_like(mu)
     logd = np.empty_like(mu)
+    phase = np.empty_like(mu)
     near = np.abs(mu.imag) <= 20
     far = ~near
     with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
@@ -60,16 +61,21 @@ def _closed(z):
         c, s = c - dm * s, s + dm * c
         d[near] = m * c / s
         o[near] = -m / s
-        logd[near] = np.log(s / m)
+        v = s / m
+        logd[near] = np.log(np.abs(v))
+        phase[near] = v / np.abs(v)
         m, dm = mu[far], dmu[far]
         sg = np.where(m.imag > 0, 1.0, -1.0)
         e2 = np.exp(2j * sg * m) * (1 + 2j * sg * dm)
         e1 = np.exp(1j * sg * m) * (1 + 1j * sg * dm)
         d[far] = 1j * sg * m * (e2 + 1) / (e2 - 1)
         o[far] = -2j * sg * m * e1 / (e2 - 1)
-        # sin mu / mu = s exp(-i s mu) (E - 1) / (2 i mu); log without the overflow
-        logd[far] = np.log(sg * (e2 - 1) / (2j * m)) - 1j * sg * (m + dm)
-    return d, o, logd
+        # sin mu / mu = s exp(-i s mu) (E - 1) / (2 i mu): |.| without the overflow,
+        # the phase as a product so that the root correction dm is not rounded away
+        v = sg * (e2 - 1) / (2j * m)
+        logd[far] = np.log(np.abs(v)) + sg * m.imag
+        phase[far] = (v / np.abs(v) * np.exp(-1j * sg * m.real) * np.exp(-1j * sg * dm.real))
+    return d, o, logd.real, phase
 
 
 def rod_stiffness(z):
@@ -98,7 +104,7 @@ def rod_stiffness(z):
         d[small] = horner(_COS, zs) / sinc
         o[small] = -1.0 / sinc
     if (~small).any():
-        d[~small], o[~small], _ = _closed(zf[~small])
+        d[~small], o[~small], _, _ = _closed(zf[~small])
     return finish(d, shape, is_real), finish(o, shape, is_real)
 
 
@@ -127,9 +133,9 @@ def rod_char(z):
     v = horner(_SINC, zf[small])
     sign[small], logabs[small] = sign_logabs(v, is_real)
     if (~small).any():
-        logd = _closed(zf[~small])[2]
-        logabs[~small] = logd.real
-        sign[~small] = np.sign(np.cos(logd.imag)) if is_real else np.exp(1j * logd.imag)
+        _, _, la, ph = _closed(zf[~small])
+        logabs[~small] = la
+        sign[~small] = np.sign(ph.real) if is_real else ph
     return finish(sign, shape, is_real), logabs.reshape(shape)
 
 
