@@ -80,6 +80,49 @@ def _sparse_inertia(a):
     return neg, sign, logabs
 
 
+class _Scatter:
+    """Element entries -> data of the reduced sparse K = T^T K_full T, at once.
+
+    Every reduced entry is a fixed linear combination of element matrix
+    entries, so the map is one sparse matrix ``S`` (built once, symmetrised
+    so K comes out exactly symmetric): assembling K at a frequency is one
+    sparse mat-vec on the stacked element matrices, with the CSC pattern
+    (in the bandwidth-reducing order of T's columns) reused.
+    """
+
+    def __init__(self, model, T):
+        n = T.shape[1]
+        rows, cols = [], []
+        for g in model.groups:
+            d = np.asarray(g.dofs)
+            rows.append(np.repeat(d, d.shape[1], axis=1).ravel())
+            cols.append(np.tile(d, (1, d.shape[1])).ravel())
+        r_e = np.concatenate(rows) if rows else np.zeros(0, int)
+        c_e = np.concatenate(cols) if cols else np.zeros(0, int)
+        Tr = sp.csr_matrix(T)
+        a, b = Tr[r_e], Tr[c_e]  # the T rows each element entry lands on
+        na, nb = np.diff(a.indptr), np.diff(b.indptr)
+        pairs = na * nb
+        e = np.repeat(np.arange(len(r_e)), pairs)
+        p = np.arange(len(e)) - np.repeat(np.cumsum(pairs) - pairs, pairs)
+        oa = a.indptr[e] + p // nb[e]
+        ob = b.indptr[e] + p % nb[e]
+        i, j = a.indices[oa].astype(np.int64), b.indices[ob].astype(np.int64)
+        keys, pos = np.unique(j * n + i, return_inverse=True)  # CSC order
+        self.indices = (keys % n).astype(np.int32)
+        self.indptr = np.concatenate([[0], np.cumsum(np.bincount(keys // n, minlength=n))])
+        S = sp.csr_matrix((a.data[oa] * b.data[ob], (pos.ravel(), e)), shape=(len(keys), len(r_e)))
+        # position of the transposed entry (the pattern is symmetric)
+        tpos = np.searchsorted(keys, (keys % n) * n + keys // n)
+        self.S = sp.csr_matrix(0.5 * (S + S[tpos]))
+        self.shape = (n, n)
+
+    def assemble(self, mats):
+        vals = np.concatenate([m.reshape(-1) for m in mats]) if mats else np.zeros(0)
+        data = self.S @ vals
+        return sp.csc_matrix((data, self.indices, self.indptr), shape=self.shape)
+
+
 class System:
     """Reduced dynamic stiffness of a model under a set of constraints.
 
@@ -106,7 +149,14 @@ class System:
             self.labels = [labels[i] for i in perm]
         self.T = T
         self.Td = T.toarray() if self.dense else None
+        self._scatter = None if self.dense or not self.n else _Scatter(model, T)
         self.factorizations = 0
+
+    @property
+    def finite(self) -> bool:
+        """True if only lumped elements: finitely many natural frequencies."""
+        from .elements.base import LumpedGroup
+        return all(isinstance(g, LumpedGroup) for g in self.model.groups)
 
     @staticmethod
     def _pattern(model):
@@ -137,7 +187,9 @@ class System:
         return sp.csr_matrix((data, (rows, cols)), shape=(nf, nf))
 
     def matrix_w2(self, w2):
-        """Reduced K at ``w2 = -s**2`` (dense array or sparse matrix)."""
+        """Reduced K at ``w2 = -s**2`` (dense array or sparse CSC matrix)."""
+        if self._scatter is not None:
+            return self._scatter.assemble([g.matrices(w2) for g in self.model.groups])
         k = self._full(w2)
         if self.dense:
             return self.Td.T @ k @ self.Td
@@ -150,6 +202,27 @@ class System:
         if s.real == 0.0 or s.imag == 0.0:
             w2 = w2.real  # on either axis K is real
         return self.matrix_w2(w2)
+
+    def derivative_w2(self, w2):
+        """dK/dw2 of the reduced K (w2 = -s^2), exact to rounding.
+
+        Complex step on the real axis (the kernels are analytic in w2, so
+        Im K(w2 + ih)/h is the derivative with no cancellation); elsewhere a
+        16-point Cauchy integral on a small circle, spectrally accurate.
+        """
+        if np.isrealobj(w2) or np.imag(w2) == 0.0:
+            w2 = float(np.real(w2))
+            h = 1e-30 * max(abs(w2), 1.0)
+            return self.matrix_w2(w2 + 1j * h).imag / h
+        r = 1e-3 * abs(w2)
+        theta = 2 * np.pi * np.arange(16) / 16
+        return sum(self.matrix_w2(w2 + r * np.exp(1j * t)) * np.exp(-1j * t)
+                   for t in theta) / (16 * r)
+
+    def derivative(self, s):
+        """dK/ds of the reduced dynamic stiffness at complex ``s``."""
+        s = complex(s)
+        return -2.0 * s * self.derivative_w2(-s * s)
 
     # -- factorization ----------------------------------------------------
     def sample(self, w2: float) -> Sample:
@@ -166,8 +239,7 @@ class System:
             k = 0.5 * (k + k.T)
             neg, sign, logabs = _dense_inertia(k)
         else:
-            k = 0.5 * (k + k.T)
-            neg, sign, logabs = _sparse_inertia(k)
+            neg, sign, logabs = _sparse_inertia(k)  # exactly symmetric by construction
         count = neg
         for g in self.model.groups:
             count += g.count(w2)

@@ -76,9 +76,17 @@ def _scaled(lam):
     if np.isrealobj(lam):
         e2 = np.exp(-2 * lam)
         return np.cos(lam), np.sin(lam), 0.5 * (1 + e2), 0.5 * (1 - e2), np.exp(-lam)
+    # moderate |Im lambda|: cos and sin directly, so a complex-step perturbation
+    # survives (in exp(i lam - b) it would sit in a magnitude 1 - 2e-32 that
+    # rounds to 1); large: from exponentials with non-positive real parts
+    mild = b < 20.0
     ep, em = np.exp(1j * lam - b), np.exp(-1j * lam - b)
+    fac = np.exp(-np.where(mild, b, 0.0))
+    lam_m = np.where(mild, lam, 0.0)
+    c = np.where(mild, np.cos(lam_m) * fac, 0.5 * (ep + em))
+    s = np.where(mild, np.sin(lam_m) * fac, (ep - em) / 2j)
     hp, hm = np.exp(lam - a), np.exp(-lam - a)
-    return 0.5 * (ep + em), (ep - em) / 2j, 0.5 * (hp + hm), 0.5 * (hp - hm), np.exp(-a - b)
+    return c, s, 0.5 * (hp + hm), 0.5 * (hp - hm), np.exp(-a - b)
 
 
 def _parts(z):

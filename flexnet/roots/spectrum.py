@@ -50,21 +50,30 @@ class Spectrum:
     omega_ref : float, optional
         Frequency scale of the structure (default: from its stiffness and
         mass diagonals); modes below 1e-6 * omega_ref count as rigid.
+    check_buckling : bool
+        Raise :class:`flexnet.SpecError` if compression adds omega = 0 modes
+        (a load exactly at buckling); a load above buckling always raises.
     """
 
-    def __init__(self, system, omega_ref=None, rtol=RTOL):
+    def __init__(self, system, omega_ref=None, rtol=RTOL, check_buckling=True):
         self.system = system
         self.rtol = rtol
         self.omega_ref = omega_ref or reference_frequency(system)
-        self.floor = 1e-6 * self.omega_ref
+        # the floor also uses the members' own scale: near buckling the static
+        # stiffness (and omega_ref with it) collapses, and rigid modes computed
+        # at ~1e-8 would otherwise pass for elastic ones
+        self.floor = 1e-6 * max(self.omega_ref, member_scale(system.model))
         self._samples = {}
         below = self._sample(-self.floor)
         if below.count > 0:
-            raise AnalysisError(
-                f"the structure is unstable under its preloads: {below.count} mode(s) with "
-                "omega^2 < 0 (a load at or above buckling)")
+            # a load at or above buckling is bad input: a SpecError at the load
+            from ..analysis.stability import unstable_error
+            raise unstable_error(system, below.count, below.w2)
         self.unstable = below.count
         self.rigid = self._sample(self.floor).count
+        if check_buckling:
+            from ..analysis.stability import check_not_at_buckling
+            check_not_at_buckling(system, self.floor, self.rigid)
         self.roots: list[Root] = [Root(0.0, self.rigid, 0.0, self.floor)] if self.rigid else []
         self._done = self.floor  # all roots below this are in self.roots
 
@@ -103,6 +112,8 @@ class Spectrum:
         while self.count(hi) < n:
             hi *= 2.0
             if hi > 1e12 * self.omega_ref:
+                if self.system.finite:
+                    break  # lumped elements only: finitely many natural frequencies
                 raise AnalysisError("could not bracket the requested number of roots")
         self._extend(hi, need=n)
         out, total = [], 0
@@ -235,6 +246,21 @@ def reference_frequency(system) -> float:
     if not ok.any():
         return _element_scale(system.model)
     return float(np.sqrt(np.median(k0[ok] / m0[ok])))
+
+
+def member_scale(model) -> float:
+    """Median over line members of their own frequency scale (0 if none).
+
+    ``1 / sqrt(zfac)`` with ``z = omega**2 * zfac`` the kernel argument:
+    sqrt(EI / (m L^4)) for bending, c / L for axial, torsion and strings.
+    Independent of preloads.
+    """
+    scales = []
+    for g in model.groups:
+        for part in getattr(g, "parts", ()):
+            zfac = np.asarray(part[2], float)
+            scales += list(1.0 / np.sqrt(zfac[zfac > 0]))
+    return float(np.median(scales)) if scales else 0.0
 
 
 def _element_scale(model) -> float:
