@@ -16,6 +16,7 @@ from .errors import AnalysisError, FlexnetError, SpecError, UsageError
 from .model import Model
 from .roots.spectrum import Spectrum
 from .spec import read_spec, read_spec_text
+from . import sweep  # callable: flexnet.sweep(spec, params, ...) -> SweepResult
 
 __version__ = "0.1.0"
 
@@ -57,6 +58,6 @@ def natural_frequencies(model: Model, count: int = 10):
     return [Mode(r.omega, r.multiplicity) for r in spectrum.first(count)]
 
 
-__all__ = ["load", "analyze", "natural_frequencies", "read_spec", "read_spec_text", "Model",
+__all__ = ["sweep", "load", "analyze", "natural_frequencies", "read_spec", "read_spec_text", "Model",
            "PoleZero", "Mode", "TransferFunction", "Spectrum", "FlexnetError", "SpecError",
            "UsageError", "AnalysisError"]

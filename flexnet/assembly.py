@@ -149,7 +149,7 @@ class System:
             self.labels = [labels[i] for i in perm]
         self.T = T
         self.Td = T.toarray() if self.dense else None
-        self._scatter = None if self.dense or not self.n else _Scatter(model, T)
+        self._scatter = _Scatter(model, T) if self.n else None
         self.factorizations = 0
 
     @property
@@ -189,7 +189,8 @@ class System:
     def matrix_w2(self, w2):
         """Reduced K at ``w2 = -s**2`` (dense array or sparse CSC matrix)."""
         if self._scatter is not None:
-            return self._scatter.assemble([g.matrices(w2) for g in self.model.groups])
+            k = self._scatter.assemble([g.matrices(w2) for g in self.model.groups])
+            return k.toarray() if self.dense else k
         k = self._full(w2)
         if self.dense:
             return self.Td.T @ k @ self.Td

@@ -13,6 +13,9 @@ import time
 
 from . import __version__
 from .errors import AnalysisError, SpecError, UsageError
+from .sweep import cli as _sweep_cli
+from . import cli_outputs as _outputs
+from . import cli_locus as _locus_cli
 
 
 def _overrides(pairs):
@@ -112,6 +115,8 @@ def _analyze(args):
     model = flexnet.load(args.spec, overrides)
     res = flexnet.analyze(model, port=args.port, count=args.count)
     seconds = time.perf_counter() - t0
+    if getattr(args, "out", None):
+        _outputs.save_pole_zero(res, args.out)
     if args.json:
         out = res.as_dict()
         out.update(spec=args.spec, name=model.spec.name,
@@ -126,8 +131,14 @@ def _analyze(args):
 # name -> (help, add_arguments(parser), run(args) -> exit code); a capability
 # adds its subcommand here, its code lives in its own module
 COMMANDS = {
-    "analyze": ("exact poles, zeros and natural frequencies of a port", add_spec_arguments,
-                _analyze),
+    "analyze": ("exact poles, zeros and natural frequencies of a port",
+                _outputs.add_analyze_arguments, _analyze),
+    "response": _outputs.RESPONSE_COMMAND,
+    "reduce": _outputs.REDUCE_COMMAND,
+    "modes": _outputs.MODES_COMMAND,
+    "sweep": _sweep_cli.SWEEP_COMMAND,
+    "plot": _sweep_cli.PLOT_COMMAND,
+    "locus": _locus_cli.LOCUS_COMMAND,
 }
 
 

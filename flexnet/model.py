@@ -48,28 +48,58 @@ def _error(where, message):
 def _eliminate(T, labels, rows):
     """Impose ``g . q = 0`` for each row g (over T's columns) by elimination.
 
+    ``rows`` is a list of dense vectors or a sparse matrix (one row each).
     Returns the new T (sparse) and column labels.  The pivot of each row is
-    its largest coefficient, which keeps the map well conditioned.
+    its largest coefficient, which keeps the map well conditioned.  Rows with
+    disjoint supports are eliminated together in one sparse product (rounds),
+    so thousands of supports or local constraints cost O(nnz), not O(n^2).
     """
     T = sp.csc_matrix(T)
     labels = list(labels)
-    rows = [np.asarray(r, float) for r in rows]
-    while rows:
-        g = rows.pop(0)
-        scale = np.abs(g).max() if g.size else 0.0
-        if scale == 0.0:
-            continue
-        j = int(np.argmax(np.abs(g)))
-        keep = np.array([i for i in range(len(g)) if i != j], dtype=int)
-        coef = -g[keep] / g[j]
+    n = T.shape[1]
+    if sp.issparse(rows):
+        R = sp.csr_matrix(rows, dtype=float)
+    elif len(rows):
+        R = sp.csr_matrix(np.vstack([np.asarray(r, float).reshape(1, -1) for r in rows]))
+    else:
+        R = sp.csr_matrix((0, n))
+    while R.shape[0]:
+        R.eliminate_zeros()
+        used = np.zeros(R.shape[1], bool)
+        take, pivots, later = [], [], []
+        for i in range(R.shape[0]):
+            cols = R.indices[R.indptr[i]:R.indptr[i + 1]]
+            if cols.size == 0:
+                continue  # nothing left to impose
+            if used[cols].any():
+                later.append(i)
+                continue
+            used[cols] = True
+            vals = R.data[R.indptr[i]:R.indptr[i + 1]]
+            take.append(i)
+            pivots.append(cols[int(np.argmax(np.abs(vals)))])
+        if not take:
+            break
+        m = R.shape[1]
+        pivots = np.array(pivots)
+        keep = np.ones(m, bool)
+        keep[pivots] = False
+        new = np.cumsum(keep) - 1  # new column of each kept old column
+        er, ec, ev = [np.flatnonzero(keep)], [new[keep]], [np.ones(int(keep.sum()))]
+        sub = R[take].tocoo()
+        gj = np.asarray(R[take, pivots]).ravel() if len(take) else np.zeros(0)
+        piv_of_row = pivots[sub.row]
+        off = sub.col != piv_of_row
+        coef = -sub.data[off] / gj[sub.row[off]]
         coef[np.abs(coef) < 1e-15] = 0.0
-        E = sp.lil_matrix((len(g), len(keep)))
-        E[keep, np.arange(len(keep))] = 1.0
-        E[j, :] = coef
-        E = sp.csc_matrix(E)
+        er.append(piv_of_row[off])
+        ec.append(new[sub.col[off]])
+        ev.append(coef)
+        E = sp.csc_matrix((np.concatenate(ev), (np.concatenate(er), np.concatenate(ec))),
+                          shape=(m, int(keep.sum())))
         T = T @ E
-        labels = [labels[i] for i in keep]
-        rows = [r @ E for r in rows]
+        labels = [labels[i] for i in np.flatnonzero(keep)]
+        R = (R[later] @ E).tocsr() if later else sp.csr_matrix((0, E.shape[1]))
     T.eliminate_zeros()
     return sp.csc_matrix(T), labels
 
@@ -97,8 +127,11 @@ class Model:
         self.groups = self._build_groups()
         T, labels, self.slaves = self._link_map()
         T, labels = self._apply_supports(T, labels)
+        self._T_supported = T  # before untouched directions go: tells them apart in errors
         rows = self._untouched_rows(T, labels)
-        self.untouched = [T @ r for r in rows]  # full-DOF directions nothing resists
+        # full-DOF directions nothing resists (one column each)
+        self.untouched = sp.csc_matrix(T @ rows.T) if rows.shape[0] else \
+            sp.csc_matrix((self.n_full, 0))
         self.T, self.labels = _eliminate(T, labels, rows)
         self.ports = {p.name: self._build_port(p) for p in spec.ports}
 
@@ -139,6 +172,7 @@ class Model:
         elements = []
         later = []
         free = self._free_ends()
+        size = max(1.0, max((np.abs(x).max() for x in self.coords.values()), default=0.0))
         for e in self.spec.elements:
             if e.kind == "rigid_body":
                 later.append(e)
@@ -146,7 +180,6 @@ class Model:
             if issubclass(REGISTRY[e.kind], LineElement):
                 a, b = e.values["nodes"]
                 length = np.linalg.norm(self.coords[a] - self.coords[b])
-                size = max(1.0, max(np.abs(x).max() for x in self.coords.values()))
                 if length <= 1e-12 * size:
                     raise _error(e.field_pos.get("nodes", e.pos),
                                  f"{e.kind} '{e.name}' has zero length (nodes '{a}' and '{b}' coincide)")
@@ -231,50 +264,65 @@ class Model:
             for name in self.active:
                 slave_rows[self._dof(n, name)] = {
                     self._dof(c, m): v for m, v in cross[name].items() if m in self.active and v != 0.0}
-        free = [i for i in range(self.n_full) if i not in slave_rows]
-        col = {i: k for k, i in enumerate(free)}
-        T = sp.lil_matrix((self.n_full, len(free)))
-        for i in free:
-            T[i, col[i]] = 1.0
+        is_free = np.ones(self.n_full, bool)
+        is_free[list(slave_rows)] = False
+        free = np.flatnonzero(is_free)
+        col = np.cumsum(is_free) - 1
+        r, c, v = [free], [col[free]], [np.ones(len(free))]
         for i, terms in slave_rows.items():
-            for m, v in terms.items():
-                T[i, col[m]] = v
+            for m, val in terms.items():
+                r.append([i]), c.append([col[m]]), v.append([val])
+        T = sp.csc_matrix((np.concatenate(v), (np.concatenate(r), np.concatenate(c))),
+                          shape=(self.n_full, len(free)))
         labels = [(self.node_names[i // len(self.active)], self.active[i % len(self.active)])
                   for i in free]
-        return sp.csc_matrix(T), labels, owner
+        return T, labels, owner
 
     def _apply_supports(self, T, labels):
-        rows = []
-        for node, dofs in self.spec.supports.items():
-            for name in dofs:
-                rows.append(T[self._dof(node, name)].toarray().ravel())
-        return _eliminate(T, labels, rows)
+        fixed = [self._dof(node, name) for node, dofs in self.spec.supports.items()
+                 for name in dofs]
+        return _eliminate(T, labels, sp.csr_matrix(T)[fixed])
 
     def _untouched_rows(self, T, labels):
-        """Constraint rows for reduced directions with neither stiffness nor inertia."""
+        """Constraint rows (sparse, over T's columns) for reduced directions
+        with neither stiffness nor inertia, found node by node."""
         n = T.shape[1]
         if n == 0:
-            return []
-        touch = sp.lil_matrix((self.n_full, self.n_full))
+            return sp.csr_matrix((0, 0))
+        r, c, v = [], [], []
         for g in self.groups:
+            d = np.asarray(g.dofs)
             t = g.touched()
-            for e in range(len(g.dofs)):
-                d = g.dofs[e]
-                touch[np.ix_(d, d)] = touch[np.ix_(d, d)].toarray() + t[e]
-        red = (T.T @ sp.csr_matrix(touch) @ T).toarray()
+            r.append(np.repeat(d, d.shape[1], axis=1).ravel())
+            c.append(np.tile(d, (1, d.shape[1])).ravel())
+            v.append(np.asarray(t, float).ravel())
+        touch = sp.csr_matrix((np.concatenate(v), (np.concatenate(r), np.concatenate(c))),
+                              shape=(self.n_full, self.n_full))
+        red = (T.T @ touch @ T).tocsr()
         by_node = {}
         for k, (node, _) in enumerate(labels):
             by_node.setdefault(node, []).append(k)
-        rows = []
-        for node, cols in by_node.items():
-            block = red[np.ix_(cols, cols)]
-            w, v = np.linalg.eigh(block)
-            top = max(w.max(), 0.0)
-            for i in np.nonzero(w <= 1e-10 * top if top > 0 else w <= np.inf)[0]:
-                row = np.zeros(n)
-                row[cols] = v[:, i]
-                rows.append(row)
-        return rows
+        # nodes with the same number of reduced DOFs: one stacked eigh
+        by_size = {}
+        for cols in by_node.values():
+            by_size.setdefault(len(cols), []).append(cols)
+        rr, rc, rv = [], [], []
+        nrows = 0
+        for size, groups in by_size.items():
+            idx = np.array(groups)  # (nodes, size)
+            ii = np.repeat(idx, size, axis=1).ravel()
+            jj = np.tile(idx, (1, size)).ravel()
+            blocks = np.asarray(red[ii, jj]).reshape(len(groups), size, size)
+            w, vec = np.linalg.eigh(blocks)
+            top = np.maximum(w.max(axis=1), 0.0)
+            small = np.where(top[:, None] > 0, w <= 1e-10 * top[:, None], True)
+            for b, i in zip(*np.nonzero(small)):
+                rr.append(np.full(size, nrows)), rc.append(idx[b]), rv.append(vec[b, :, i])
+                nrows += 1
+        if not nrows:
+            return sp.csr_matrix((0, n))
+        return sp.csr_matrix((np.concatenate(rv), (np.concatenate(rr), np.concatenate(rc))),
+                             shape=(nrows, n))
 
     # -- ports -------------------------------------------------------------
     def _vector(self, terms, where):
@@ -295,9 +343,16 @@ class Model:
         c = self._vector(p.sensor, p.pos)
         for vec, what in ((b, "actuator"), (c, "sensor")):
             if np.linalg.norm(self.T.T @ vec) <= 1e-12 * np.linalg.norm(vec):
+                if np.linalg.norm(self._T_supported.T @ vec) > 1e-12 * np.linalg.norm(vec):
+                    raise _error(p.pos, f"port '{p.name}': its {what} acts only along directions "
+                                        "that no element resists (e.g. a rotation at a ball joint "
+                                        "or about a torsion-free member's axis)")
                 raise _error(p.pos, f"port '{p.name}': its {what} acts only on constrained DOFs")
-            for u in self.untouched:
-                if abs(u @ vec) > 1e-9 * np.linalg.norm(vec) * np.linalg.norm(u):
+            u = self.untouched
+            if u.shape[1]:
+                dots = np.abs(u.T @ vec)
+                norms = np.sqrt(np.asarray(u.multiply(u).sum(axis=0)).ravel())
+            if u.shape[1] and np.any(dots > 1e-9 * np.linalg.norm(vec) * norms):
                     raise _error(p.pos, f"port '{p.name}': its {what} acts along a direction that "
                                         "no element resists (e.g. a rotation about a torsion-free "
                                         "member's axis, or at a ball joint); give its axis exactly")

@@ -160,7 +160,8 @@ def test_flexible_frame_lowest_roots_approach_the_origin_near_buckling():
 
 
 def test_flexible_frame_buckled_is_reported():
-    with pytest.raises(flexnet.AnalysisError, match="buckling"):
+    # a load above buckling is bad input, located at the booms' compression
+    with pytest.raises(flexnet.SpecError, match="above buckling"):
         analyze("membrane_flexible_frame", {"T": 10.5})
 
 

@@ -68,6 +68,11 @@ class PoleZero:
     roots_found: int
     warnings: list = field(default_factory=list)
 
+    def plot(self, ax=None):
+        """Pole-zero map along the imaginary axis (matplotlib), as in the paper's figures."""
+        from ..plot.polezero import pole_zero_plot
+        return pole_zero_plot(self, ax=ax)
+
     @property
     def factorizations_per_root(self) -> float:
         return self.factorizations / max(self.roots_found, 1)
@@ -126,7 +131,9 @@ def pole_zero(model, port=None, count=10, participation=None) -> PoleZero:
     free_sys = model.system()
     held_sys = model.system(constrain=p)
     free = Spectrum(free_sys)
-    held = Spectrum(held_sys, omega_ref=free.omega_ref)
+    # the free system has been checked for loads at buckling; holding a DOF
+    # only stiffens it
+    held = Spectrum(held_sys, omega_ref=free.omega_ref, check_buckling=False)
     tf = TransferFunction(model, p.name, system=free_sys)
     residue = participation or tf.residue
 

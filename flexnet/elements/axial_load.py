@@ -15,21 +15,36 @@ so that ``K`` is symmetric and ``K(0, p) = K_static - p K_geo + O(p**2)``.
 
 Numerics. The characteristic roots are ``+-alpha, +-i beta`` with
 ``alpha**2 = (-p + q)/2``, ``beta**2 = (p + q)/2``, ``q = sqrt(p**2 + 4 z)``
-(the small one from ``alpha**2 beta**2 = z``, no cancellation).
+(the small one from ``alpha**2 beta**2 = z``, no cancellation; near the
+double root ``q ~ 0`` both from ``q`` so that ``beta**2 - alpha**2 = p``).
 ``K = A B**-1`` (``B``: end values and slopes of four basis functions, ``A``:
 their end forces) in a basis chosen for conditioning:
 
 * all roots small (``max(|alpha|, |beta|) <= 2``): the fundamental
   (initial-value) solutions from the power series of the ODE, entire in
   ``p`` and ``z``;
-* one pair small (``|r| <= 1``): ``cosh(r x)`` and ``sinh(r x) / r`` as
-  series in ``r**2`` (analytic down to ``r = 0``) for that pair, end-scaled
-  exponentials ``exp(r (x - x0))`` (modulus <= 1 on ``[0, 1]``) for the other;
-* both large: the roots are grouped as ``(alpha, +-i beta)`` and
-  ``(-alpha, -+i beta)`` by the sign of their real parts (closest roots
-  together when they nearly coincide, ``z ~ -p**2 / 4``); a close pair gets
-  the divided-difference basis ``exp(m t) cosh(d t)``, ``exp(m t) sinh(d t)/d``,
-  a distant one end-scaled exponentials.
+* real ``(z, p)`` (and complex steps off them) -- only real functions, so
+  that ``Im K(z + i h) / h`` is exact:
+
+  - ``p**2 + 4z >= 0``: per root pair ``+-sqrt(w)`` a series pair
+    ``cosh(r x), sinh(r x)/r`` (``|w| <= 1``), a trigonometric pair
+    (``w < 0``) or real end-scaled exponentials ``exp(r (x - x0))``
+    (``w > 0``, modulus <= 1 on ``[0, 1]``), the roots refined by one
+    compensated Newton step (their rounding is a phase error that the poles
+    amplify at large ``|r|``);
+  - ``z < 0`` with complex conjugate roots, or nearly equal real roots
+    (tension, ``z ~ -p**2/4``): pairs ``exp(+-m (x - x0)) {cosh(d x),
+    sinh(d x)/d}`` with ``m**2 = M = (sqrt(-z) - p/2)/2`` and
+    ``d**2 = W = -(sqrt(-z) + p/2)/2`` -- symmetric in the roots, hence
+    analytic through the double root where ``q`` is not;
+  - compression near the double root (all roots near ``+-i sqrt(p/2)``):
+    products ``{cosh, sinh/.}(sqrt(M) x) x {cosh, sinh/.}(sqrt(W) x)``;
+
+* complex ``(z, p)``: one small pair as above, or the roots grouped
+  ``(alpha, +-i beta)``, ``(-alpha, -+i beta)`` by the sign of their real
+  parts (closest together where they nearly coincide), a close group as a
+  divided-difference pair ``exp(m t) cosh(d t)``, ``exp(m t) sinh(d t)/d``,
+  a distant one as end-scaled exponentials.
 
 Displacement and force rows are scaled by powers of ``max(1, |alpha|, |beta|)``
 and basis columns normalised before a pivoted solve; the result is

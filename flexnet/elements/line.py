@@ -258,7 +258,8 @@ class LineGroup(Group):
 
     def matrices(self, w2):
         k = self.local_matrices(w2)
-        return np.einsum("nti,ntu,nuj->nij", self.lam, k, self.lam)
+        # batched lam^T k lam: two matmuls, far faster than a 3-operand einsum
+        return np.swapaxes(self.lam, 1, 2) @ (k @ self.lam)
 
     def count(self, w2):
         """J0 of the members as condensed: clamped count + released-block negatives."""
@@ -311,4 +312,4 @@ class LineGroup(Group):
         return sign, logabs
 
     def touched(self):
-        return np.einsum("nti,ntj->nij", self.lam, self.lam)
+        return np.swapaxes(self.lam, 1, 2) @ self.lam

@@ -9,7 +9,8 @@ the polar mass moment, for a string the tension). End displacements
 Every function accepts real or complex arrays of any shape (scalars too) and is
 analytic in ``z``; the results are entire in ``z`` (they depend on ``mu**2``
 only), so the branch of ``mu = sqrt(z)`` does not matter. Real input gives
-real output.
+real output, and on the real axis the intermediates are real (or purely
+imaginary), so a complex-step derivative ``Im f(z + i h) / h`` is exact.
 """
 from __future__ import annotations
 
@@ -34,7 +35,9 @@ def _small(z):
 
 
 def _closed(z):
-    """Closed forms for ``|z| >= 2.25``: ``d, o, log|Delta|, Delta/|Delta|``, ``Delta = sin(mu)/mu``.
+    """Closed forms for ``|z| >= 2.25``: ``d, o, log|Delta|, Delta/|Delta|``.
+
+    ``Delta = sin(mu) / mu``.
 
     Near the positive axis (``|Im mu| <= 20``) ``cos, sin`` directly (real for
     real ``mu``, as a complex step needs). Elsewhere in terms of

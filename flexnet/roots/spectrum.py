@@ -199,9 +199,21 @@ class Spectrum:
         span = b - a
         near = [(r.omega, r.multiplicity) for r in self.roots
                 if a - span <= r.omega <= a or b <= r.omega <= b + span]
-        ref = 0.5 * (self._sample(a).logabs + self._sample(b).logabs)
-        if not np.isfinite(ref):
-            ref = 0.0
+        def deflated(x, logabs):
+            return logabs - sum(m * np.log(abs(x - r)) for r, m in near if x != r)
+
+        # F carries a smooth positive factor that varies by e^10 and more
+        # across a bracket (the members' characteristic functions); left in,
+        # the first interpolation steps land next to an endpoint and Brent
+        # falls back to bisection.  Dividing by exp(ref + slope * (x - a)),
+        # fitted through the endpoints, changes neither roots nor signs.
+        la, lb = deflated(a, self._sample(a).logabs), deflated(b, self._sample(b).logabs)
+        if not (np.isfinite(la) and np.isfinite(lb)):
+            ref, slope = 0.0, 0.0
+        elif abs(lb - la) > 3.0 * k:
+            ref, slope = la, (lb - la) / (b - a)
+        else:  # comparable ends: the plain function interpolates better
+            ref, slope = 0.5 * (la + lb), 0.0
         bracket = [a, b]
 
         def g(x):
@@ -212,7 +224,7 @@ class Spectrum:
                 bracket[0] = max(bracket[0], x)
             else:
                 bracket[1] = min(bracket[1], x)
-            log = s.logabs - ref - sum(m * np.log(abs(x - r)) for r, m in near if x != r)
+            log = deflated(x, s.logabs) - ref - slope * (x - a)
             mag = np.exp(np.clip(log / k, -700.0, 700.0))
             return mag if s.count <= ja else -mag
 
@@ -264,5 +276,6 @@ def member_scale(model) -> float:
 
 
 def _element_scale(model) -> float:
-    """Fallback scale when no DOF has both stiffness and mass: 1 rad/s."""
-    return 1.0
+    """Fallback scale when no DOF has both stiffness and mass: the members'
+    own scale (1 rad/s would depend on the units), else 1."""
+    return member_scale(model) or 1.0

@@ -23,7 +23,8 @@ from .parameters import ParameterTable
 from .yaml_loader import Pos, YList, YMap
 
 TOP_KEYS = ("flexnet", "name", "description", "units", "parameters", "derived", "dofs",
-            "nodes", "elements", "supports", "ports")
+            "nodes", "elements", "supports", "ports",
+            "sweep")  # validated by flexnet.sweep.block (the sweep command)
 PORT_KEYS = ("actuator", "sensor", "description")
 TERM_KEYS = ("node", "dof", "rotation", "translation", "weight")
 SUPPORT_WORDS = {"fixed": DOF_NAMES, "clamped": DOF_NAMES, "pinned": TRANSLATIONS}

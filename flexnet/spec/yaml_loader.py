@@ -27,7 +27,8 @@ __all__ = ["Pos", "YMap", "YList", "load_yaml", "load_yaml_text",
            "MAX_DEPTH", "MAX_NODES"]
 
 MAX_DEPTH = 50          # nesting levels of mappings/sequences
-MAX_NODES = 100_000     # nodes after expanding aliases
+MAX_NODES = 1_000_000   # nodes after expanding aliases (a generated 10,000-member
+                        # lattice spec has ~250,000)
 
 
 class Pos(NamedTuple):

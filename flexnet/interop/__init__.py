@@ -1,0 +1,1 @@
+"""Hand-offs to other tools (optional extras); nothing here is imported by the core."""

@@ -1,0 +1,11 @@
+parameters:
+  L: 1
+derived:
+  k: 1 / (L - 1)
+dofs: [uy, rz]
+nodes:
+  a: [0, 0]
+  b: [1, 0]
+elements:
+  e: {kind: beam, nodes: [a, b], EI: 1, mass: 1}
+  s: {kind: spring, nodes: [b], dof: uy, stiffness: k}

@@ -1,0 +1,6 @@
+dofs: [uy, rz]
+nodes:
+  a: [0, 0]
+  b: [1, 0]
+elements:
+  e: {kind: beam, nodes: [a, b], EI: "__import__('os').system('true')", mass: 1}

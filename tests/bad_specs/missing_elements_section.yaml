@@ -1,0 +1,4 @@
+dofs: [uy, rz]
+nodes:
+  a: [0, 0]
+  b: [1, 0]

@@ -1,0 +1,3 @@
+dofs: [uy, rz]
+elements:
+  e: {kind: beam, nodes: [a, b], EI: 1, mass: 1}

@@ -1,0 +1,8 @@
+parameters:
+  rho: -2
+dofs: [uy, rz]
+nodes:
+  a: [0, 0]
+  b: [1, 0]
+elements:
+  e: {kind: beam, nodes: [a, b], EI: 1, mass: 3 * rho}

@@ -1,0 +1,7 @@
+dofs: [uy, rz]
+nodes:
+  a: [0, 0]
+  b: [1, 0]
+  lonely: [5, 5]
+elements:
+  e: {kind: beam, nodes: [a, b], EI: 1, mass: 1}

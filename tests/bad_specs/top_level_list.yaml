@@ -1,0 +1,2 @@
+- dofs: [uy, rz]
+- nodes: {}

@@ -1,0 +1,8 @@
+parameters:
+  EI0: 1
+dofs: [uy, rz]
+nodes:
+  a: [0, 0]
+  b: [1, 0]
+elements:
+  e: {kind: beam, nodes: [a, b], EI: EIO, mass: 1}

@@ -1,0 +1,7 @@
+dofs: [uy, rz]
+nodes:
+  a: [0, 0]
+  b: [1, 0]
+elements:
+  e: {kind: beam, nodes: [a, b], EI: 1, mass: 1}
+  h: {kind: rigid_body, node: a, mass: 1, inertia: [[1, 2, 0], [0, 1, 0], [0, 0, 1]]}

@@ -1,0 +1,5 @@
+dofs: [uy, rz]
+nodes
+  a: [0, 0]
+elements:
+  e: {kind: beam, nodes: [a, b], EI: 1, mass: 1}

@@ -1,0 +1,8 @@
+parameters:
+  L: 0
+dofs: [uy, rz]
+nodes:
+  a: [0, 0]
+  b: [L, 0]
+elements:
+  e: {kind: beam, nodes: [a, b], EI: 1, mass: 1}

@@ -1,0 +1,7 @@
+dofs: [uy, rz]
+nodes:
+  a: [0, 0]
+  b: [1, 0]
+elements:
+  e: {kind: beam, nodes: [a, b], EI: 1, mass: 1}
+  m: {kind: point_mass, node: b, mass: 0}
