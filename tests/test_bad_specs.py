@@ -3,6 +3,7 @@ SpecError in the library and `file:line:col: message` with exit code 2 from the 
 never a traceback, and fails fast within bounded memory."""
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
@@ -16,6 +17,7 @@ import yaml
 import flexnet
 from flexnet.cli import main
 from flexnet.errors import SpecError
+from flexnet.spec.yaml_loader import MAX_NODES
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = Path(__file__).resolve().parent / "bad_specs"
@@ -26,6 +28,14 @@ CASES = sorted(EXPECTED)
 def _fragments(case):
     msg = EXPECTED[case]["message"]
     return msg if isinstance(msg, list) else [msg]
+
+
+def _line(case):
+    if case == "billion_laughs":
+        # line i of the bomb expands to 10^(i+1) nodes: the alias that trips
+        # the limit is on line log10(MAX_NODES)
+        return round(math.log10(MAX_NODES))
+    return EXPECTED[case]["line"]
 
 
 def _raise(path, stage):
@@ -54,7 +64,7 @@ def test_library_raises_spec_error_at_position(case):
     for frag in _fragments(case):
         assert frag in err.message, str(err)
     assert err.file == str(path)
-    assert err.line == exp["line"], str(err)
+    assert err.line == _line(case), str(err)
     if exp["line"] is not None:
         assert err.col == exp["col"], str(err)
 
@@ -66,7 +76,7 @@ def test_cli_prints_file_line_col_and_exits_2(case, capsys):
     code = main(["analyze", str(path), "--count", "2"])
     out, err = capsys.readouterr()
     assert code == 2, err
-    where = f"{path}:{exp['line']}:{exp['col']}: " if exp["line"] is not None else f"{path}: "
+    where = f"{path}:{_line(case)}:{exp['col']}: " if exp["line"] is not None else f"{path}: "
     assert err.startswith(where), err
     for frag in _fragments(case):
         assert frag in err

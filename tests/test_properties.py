@@ -172,16 +172,14 @@ def test_consistent_units(f, length, force):
     ``force`` times larger (masses, lengths kept) multiply omega by sqrt(force)."""
     base = flat(Spectrum(model_of(f).system()).first(N_ROOTS))
     scaled = flat(Spectrum(model_of(f, length=length, force=force).system()).first(N_ROOTS))
-    # 1e-8, not 1e-9: free-free axial members put their roots ~3e-9 off (the
-    # strict xfail below); everything else agrees to 1e-9
-    np.testing.assert_allclose(scaled / math.sqrt(force), base, rtol=1e-8,
+    np.testing.assert_allclose(scaled / math.sqrt(force), base, rtol=1e-9,
                                atol=1e-9 * base.max())
 
 
-@pytest.mark.xfail(strict=True, reason="finding: a free-free rod end condensed numerically "
-                   "puts its roots (exactly at the member's clamped-clamped frequencies n pi c/L) "
-                   "~3e-9 off, outside the certified bracket")
 def test_free_free_axial_member_at_its_clamped_frequency():
+    # found by test_consistent_units: a free rod end condensed numerically put these
+    # roots (exactly at the member's clamped-clamped axial frequencies n pi c / L)
+    # ~3e-9 off; the free rod end is now condensed in closed form (-mu tan mu)
     f = {"nodes": {"n0": (0.0, 0.0), "n1": (0.0, 1.0)}, "members": [("n0", "n1", 1.0, 5.0, 1.0)],
          "supports": {}, "springs": [], "masses": [], "port": "n0"}
     roots = Spectrum(model_of(f).system()).first(5)

@@ -156,3 +156,56 @@ def free_end_count(z):
     _, _, _, d, _ = _parts(np.maximum(z, 0.0))
     past = np.sign(d) != np.where(j % 2 == 0, 1.0, -1.0)
     return np.where(z > 0, j + past, 0).astype(int)
+
+
+# -- a rod (axial bar, torsion shaft, string) with one end free ----------------
+# K = -mu tan(mu) (EA = L = 1), poles at the fixed-free frequencies cos(mu) = 0.
+# Condensing the free end numerically, d - o^2/d, cancels near the clamped poles
+# sin(mu) = 0, which is exactly where a structure's roots sit when the other end
+# is free as well (a free-free bar); the closed form has no such cancellation.
+
+
+def _mu(z):
+    z = np.asarray(z)
+    if np.isrealobj(z) and np.all(z >= 0):
+        return np.sqrt(z)
+    return np.sqrt(z.astype(complex))
+
+
+def rod_free_end_stiffness(z):
+    """Dynamic stiffness -mu tan(mu) of the held end of a fixed-free rod."""
+    z = np.asarray(z)
+    mu = _mu(z)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(mu == 0, 1.0, np.tan(mu) / np.where(mu == 0, 1.0, mu))
+    k = -z * ratio
+    return k.real if np.isrealobj(z) else k
+
+
+def rod_free_end_char(z):
+    """(sign, logabs) of cos(mu), the fixed-free characteristic function."""
+    z = np.asarray(z)
+    mu = _mu(z)
+    if np.isrealobj(mu):
+        c = np.cos(mu)
+        return np.sign(c), np.log(np.abs(c))
+    a, b = mu.real, mu.imag
+    sgn = np.where(b >= 0, 1.0, -1.0)
+    # cos(mu) = e^{-i sgn mu} (1 + e^{2 i sgn mu}) / 2, the exponential bounded by 1
+    chat = np.exp(-1j * sgn * a) * (1 + np.exp(2j * sgn * mu)) / 2
+    logabs = np.abs(b) + np.log(np.abs(chat))
+    if np.isrealobj(z):
+        return np.sign(chat.real), logabs
+    return chat / np.abs(chat), logabs
+
+
+def rod_free_end_count(z):
+    """Fixed-free frequencies below (real z): #{n >= 1: (n - 1/2) pi < mu},
+    decided from the sign of cos(mu) so it agrees with the stiffness's poles."""
+    z = np.asarray(z, float)
+    mu = np.sqrt(np.maximum(z, 0.0))
+    k = np.floor(mu / np.pi + 0.5)
+    expect = np.where(k % 2 == 0, 1.0, -1.0)
+    # a sign at odds with the interval means mu is (numerically) past the nearer zero
+    k = k + (np.sign(np.cos(mu)) != expect) * np.sign(mu - k * np.pi)
+    return np.where(z > 0, k, 0).astype(int)

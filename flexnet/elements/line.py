@@ -226,6 +226,8 @@ class LineGroup(Group):
             return "free_rod"
         if b.kernel == "bending" and p is None and drop in ([0, 1], [2, 3]):
             return "free_end"
+        if b.kernel == "rod" and len(keep) == 1:
+            return "free_rod_end"
         return "numeric"
 
     def _blocks(self, part, w2):
@@ -236,6 +238,9 @@ class LineGroup(Group):
         if mode == "free_end":
             held = 0 if drop == [2, 3] else 1
             return self._scale(part, cantilever.free_end_stiffness(z, held), keep), None
+        if mode == "free_rod_end":
+            k = cantilever.rod_free_end_stiffness(np.broadcast_to(z, zfac.shape))
+            return self._scale(part, k[:, None, None], keep), None
         k = self._scale(part, KERNELS[b.kernel](z, p), list(range(len(b.dofs))))
         kaa = k[:, keep][:, :, keep]
         if mode != "numeric":
@@ -271,6 +276,9 @@ class LineGroup(Group):
             if mode == "free_end":
                 total += int(np.sum(cantilever.free_end_count(z)))
                 continue
+            if mode == "free_rod_end":
+                total += int(np.sum(cantilever.rod_free_end_count(z)))
+                continue
             total += int(np.sum(_count(b.kernel, z, p)))
             if mode == "free_rod":
                 # free-free rod: its frequencies n*pi coincide with the clamped
@@ -290,6 +298,8 @@ class LineGroup(Group):
             mode = self._mode(part)
             if mode == "free_end":
                 sg, la = cantilever.free_end_char(z)
+            elif mode == "free_rod_end":
+                sg, la = cantilever.rod_free_end_char(np.broadcast_to(z, zfac.shape))
             else:
                 sg, la = _char(b.kernel, z, p)
             sign = sign * np.prod(sg)

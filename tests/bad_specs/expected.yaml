@@ -70,7 +70,7 @@ python_tag: {message: "Python object tags are not allowed: '!!python/object/appl
 custom_tag: {message: "unsupported tag '!units'", line: 6, col: 38}
 merge_key: {message: "merge keys ('<<') are not supported", line: 7, col: 5}
 recursive_alias: {message: "alias '*s' refers to a node that contains it", line: 8, col: 6}
-billion_laughs: {message: "possible 'billion laughs' attack", line: 5, col: 45}
+billion_laughs: {message: "possible 'billion laughs' attack", line: 5, col: 45}   # line: log10 of the node limit
 deep_nesting: {message: "nesting deeper than 50 levels", line: 1, col: 56}
 disconnected: {message: "the structure is disconnected: node(s) c, d are not connected to node 'a'", line: 5, col: 3}
 node_without_element: {message: "node 'lonely' is not connected to any element", line: 5, col: 3}

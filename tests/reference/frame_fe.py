@@ -88,7 +88,7 @@ def assemble(structure, nsub):
         lam[6:9, na:] = R @ sel[:3]
         lam[9:, na:] = R @ sel[3:]
         L = np.linalg.norm(xb - xa) / nsub
-        ke, me = element_matrices(L, p["EA"], EIy, EIz, p.get("GJ"), p["mass"],
+        ke, me = element_matrices(L, p.get("EA", 0.0), EIy, EIz, p.get("GJ"), p["mass"],
                                   p.get("polar_mass", 0.0))
         kg, mg = lam.T @ ke @ lam, lam.T @ me @ lam
         chain = [index[a]] + [n_nodes + i for i in range(nsub - 1)] + [index[b]]
