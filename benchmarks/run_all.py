@@ -97,7 +97,7 @@ def main(argv=None):
     for name, st, rigid in cases:
         for count in counts:
             w, dt, fact, _ = flexnet_first(st, count)
-            cap = 8 if st["name"].startswith("lattice") and count > 10 else 64
+            cap = 8 if st["name"].startswith("lattice") and count > 10 else 256
             fe = fe_to_accuracy(st, w, rigid=rigid, cap=cap)
             nsub, n, fdt, err = fe
             print(f"{name:16s} {count:3d} {dt:10.3f} {fact / (count + rigid):9.2f} "
@@ -119,7 +119,7 @@ def main(argv=None):
         roots = spec.first(20)
         solve = time.perf_counter() - t
         total = sum(r.multiplicity for r in roots)
-        assert total >= 20 and spec.count(roots[-1].hi) == sum(r.multiplicity for r in spec.roots)
+        assert total >= 20 and spec.count(roots[-1].hi) == total  # complete by count
         ms.append(9 * b), ts.append(solve)
         print(f"{9 * b:8d} {system.n:7d} {build:8.2f} {solve:8.2f} {system.factorizations:14d} "
               f"{system.factorizations / total:8.2f}", flush=True)

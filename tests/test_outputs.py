@@ -20,7 +20,6 @@ from reference import paper_models as ref
 from reference.classical import cantilever, clamped_clamped, free_free
 
 SPECS = Path(__file__).resolve().parents[1] / "specs"
-PICTURES = Path(__file__).resolve().parents[1] / "benchmarks" / "pictures"
 
 # hub_beams with each arm split at 0.4 from the root: the inner members have
 # clamped-clamped frequencies (4.730/0.4)^2..., the outer (condensed free end)
@@ -272,9 +271,17 @@ mpl = pytest.importorskip("matplotlib")
 
 
 @pytest.fixture(scope="module")
-def pictures():
-    PICTURES.mkdir(parents=True, exist_ok=True)
-    return PICTURES
+def pictures(tmp_path_factory):
+    """Where the pictures go: $FLEXNET_PICTURES (for a person to look at) or a
+    fresh temporary folder, so runs never collide with earlier output."""
+    import os
+    if os.environ.get("FLEXNET_PICTURES"):
+        folder = Path(os.environ["FLEXNET_PICTURES"]) / "outputs"
+        folder.mkdir(parents=True, exist_ok=True)
+        for old in folder.glob("*.png"):
+            old.unlink()
+        return folder
+    return tmp_path_factory.mktemp("pictures")
 
 
 def _line(ax, gid):

@@ -591,7 +591,8 @@ def root_locus(model, port=None, gains=(1.0,), feedback=None, radius=None, count
             tracker.radius = rad
         if count is not None:
             inside = inside[:count]
-        pts = tuple(roots[i] for i in inside)
+        # a root at the origin (rate feedback of a rigid mode) is exactly 0
+        pts = tuple(0j if abs(roots[i]) <= 1e-13 * tracker.scale else roots[i] for i in inside)
         points.append(LocusPoint(k, pts, tuple(ids[i] for i in inside), len(pts), n,
                                  rad if count is None else abs(pts[-1])))
     limit = max(pt.radius for pt in points)

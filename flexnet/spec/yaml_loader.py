@@ -27,8 +27,8 @@ __all__ = ["Pos", "YMap", "YList", "load_yaml", "load_yaml_text",
            "MAX_DEPTH", "MAX_NODES"]
 
 MAX_DEPTH = 50          # nesting levels of mappings/sequences
-MAX_NODES = 1_000_000   # nodes after expanding aliases (a generated 10,000-member
-                        # lattice spec has ~250,000)
+MAX_NODES = 100_000     # nodes after expanding aliases
+MAX_PLAIN_NODES = 1_000_000  # nodes written out (a generated 10,000-member lattice has ~250,000)
 
 
 class Pos(NamedTuple):
@@ -216,9 +216,9 @@ class _Loader(yaml.SafeLoader):
             size = 1
         self._sizes[id(node)] = size
         self._total += 1
-        if self._total > MAX_NODES:
+        if self._total > MAX_PLAIN_NODES:
             raise self._pos(event.start_mark).error(
-                f"document has too many nodes (limit {MAX_NODES})")
+                f"document has too many nodes (limit {MAX_PLAIN_NODES})")
         return node
 
 
