@@ -52,11 +52,11 @@ def main():
     print(f"Model construction: {100 * model_share(args.count):.1f} % of a point's time")
     runs = []
 
-    def timed(label, workers, **kw):
+    def timed(label, n_workers, **kw):
         t0 = time.perf_counter()
         res = flexnet.sweep(HUB, params, count=args.count, progress=False, **kw)
         dt = time.perf_counter() - t0
-        runs.append((label, workers, dt, res))
+        runs.append((label, n_workers, dt, res))
         print(f"  {label}: {dt:.1f} s", flush=True)
 
     timed("serial", 1, executor="serial")

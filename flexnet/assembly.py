@@ -151,6 +151,10 @@ class System:
         self.Td = T.toarray() if self.dense else None
         self._scatter = _Scatter(model, T) if self.n else None
         self.factorizations = 0
+        # damped: a complex modulus or dashpots (then K(s) is not real on the
+        # imaginary axis and there is no Wittrick-Williams count)
+        self.damped = any(getattr(g, "damped", False) for g in model.groups)
+        self._damping = None
 
     @property
     def finite(self) -> bool:
@@ -196,13 +200,31 @@ class System:
             return self.Td.T @ k @ self.Td
         return (self.T.T @ k @ self.T).tocsc()
 
+    def damping_matrix(self):
+        """Reduced viscous damping matrix ``C`` (dashpots), or None without dashpots.
+
+        ``K(s) = K_w2(-s**2) + s * C``; dense array or sparse CSC matrix.
+        """
+        groups = self.model.groups
+        if not self.n or not any(hasattr(g, "damping_matrices") for g in groups):
+            return None
+        if self._damping is None:
+            mats = [g.damping_matrices() if hasattr(g, "damping_matrices")
+                    else np.zeros(g.dofs.shape + g.dofs.shape[1:]) for g in groups]
+            c = self._scatter.assemble(mats)
+            self._damping = c.toarray() if self.dense else c
+        return self._damping
+
     def matrix(self, s):
-        """Reduced dynamic stiffness K(s) at a complex Laplace variable ``s``."""
+        """Reduced dynamic stiffness K(s) at a complex Laplace variable ``s``
+        (with ``s * C`` from dashpots)."""
         s = complex(s)
         w2 = -s * s
-        if s.real == 0.0 or s.imag == 0.0:
-            w2 = w2.real  # on either axis K is real
-        return self.matrix_w2(w2)
+        if (s.real == 0.0 or s.imag == 0.0) and not self.damped:
+            w2 = w2.real  # on either axis an undamped K is real
+        k = self.matrix_w2(w2)
+        c = self.damping_matrix() if self.damped else None
+        return k if c is None else k + s * c
 
     def derivative_w2(self, w2):
         """dK/dw2 of the reduced K (w2 = -s^2), exact to rounding.
@@ -223,11 +245,17 @@ class System:
     def derivative(self, s):
         """dK/ds of the reduced dynamic stiffness at complex ``s``."""
         s = complex(s)
-        return -2.0 * s * self.derivative_w2(-s * s)
+        d = -2.0 * s * self.derivative_w2(-s * s)
+        c = self.damping_matrix() if self.damped else None
+        return d if c is None else d + c
 
     # -- factorization ----------------------------------------------------
     def sample(self, w2: float) -> Sample:
         """Factorize K at real ``w2``: Wittrick-Williams count and det F."""
+        if self.damped:
+            from .errors import AnalysisError
+            raise AnalysisError("Wittrick-Williams counting applies to undamped models only "
+                                "(see flexnet.analysis.damping for damped ones)")
         w2 = float(w2)
         k = self.matrix_w2(w2)
         if np.iscomplexobj(k):

@@ -123,6 +123,8 @@ def _analyze(args):
                    parameters={k: model.spec.env[k] for k in model.spec.spec.parameters.parameters},
                    seconds=seconds)
         print(json.dumps(out, indent=2))
+    elif getattr(res, "damped", False):  # complex poles and zeros (flexnet.analysis.damping)
+        print(res.table(f"{model.spec.name or model.file}: port '{res.port}' (damped)"))
     else:
         print(_table(res, model, args, seconds))
     return 0

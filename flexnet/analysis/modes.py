@@ -335,10 +335,6 @@ def mode_shapes(model, count=6, points=41, **kwargs) -> ModeShapes:
         except np.linalg.LinAlgError:
             raise AnalysisError(f"modal mass at omega = {r.omega:.12g} is not positive") from None
         Q = Q @ np.linalg.inv(L).T
-        if r.multiplicity > 1:
-            # a definite basis of the repeated modes: orthonormal, ordered by the
-            # largest displacement (any mass-orthonormal basis is equally valid)
-            pass
         for i in range(r.multiplicity):
             if len(out) >= count:
                 break
@@ -346,7 +342,11 @@ def mode_shapes(model, count=6, points=41, **kwargs) -> ModeShapes:
             shape = _shape(model, system, r.omega, i, r.multiplicity, q, points)
             disp = np.concatenate([m.displacement.ravel() for m in shape.members]
                                   + [v for v in shape.nodes.values()])
-            if disp.size and disp[np.argmax(np.abs(disp))] < 0:  # largest displacement positive
+            # the largest displacement positive; of (nearly) equal largest ones, as
+            # at the two ends of an antisymmetric mode, the first: rounding must
+            # not pick the sign
+            big = np.abs(disp)
+            if disp.size and disp[np.argmax(big >= (1 - 1e-6) * big.max())] < 0:
                 shape = _shape(model, system, r.omega, i, r.multiplicity, -q, points)
             if at_member_pole:
                 shape = ModeShape(*[getattr(shape, f) for f in (

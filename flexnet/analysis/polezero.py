@@ -122,8 +122,14 @@ def pole_zero(model, port=None, count=10, participation=None) -> PoleZero:
     Returns
     -------
     PoleZero
+        Or, for a model with damping (loss factors, dashpots), a
+        :class:`~flexnet.analysis.damping.DampedPoleZero` of complex roots.
     """
     from .transfer import TransferFunction
+    from .damping import damped_pole_zero, is_damped
+    if is_damped(model):
+        # complex poles and zeros: continued from the undamped ones, certified
+        return damped_pole_zero(model, port, count)
     p = model.port(port)
     if not p.colocated:
         raise AnalysisError(f"port '{p.name}' is not colocated: its zeros are not natural "

@@ -5,11 +5,13 @@ Adding a kind (a Timoshenko beam, a dashpot) is one new module with one
 """
 from .beam import Beam
 from .beam_column import BeamColumn
+from .dashpot import Dashpot, RotationalDashpot
 from .lumped import PointMass, RotaryInertia, RotationalSpring, Spring
 from .rigid_body import RigidBody
 from .string import String
 
 REGISTRY = {cls.kind: cls for cls in (
-    Beam, String, BeamColumn, RigidBody, PointMass, RotaryInertia, Spring, RotationalSpring)}
+    Beam, String, BeamColumn, RigidBody, PointMass, RotaryInertia, Spring, RotationalSpring,
+    Dashpot, RotationalDashpot)}
 
 __all__ = ["REGISTRY"]

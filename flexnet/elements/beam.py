@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from .base import Field
-from .line import LINE_FIELDS, LineElement
+from .line import LINE_FIELDS, LOSS_FACTOR, LineElement
 
 
 class Beam(LineElement):
@@ -25,6 +25,7 @@ class Beam(LineElement):
               check="positive"),
         Field("polar_mass", "mass polar moment of inertia per unit length (torsion)",
               required=False, check="nonnegative"),
+        LOSS_FACTOR,
     )
 
     compression = 0.0

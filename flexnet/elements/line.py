@@ -19,6 +19,7 @@ from typing import Callable
 import numpy as np
 
 from . import axial_load, bending, cantilever, rod
+from ..errors import AnalysisError
 from .base import DOF_NAMES, Element, ElementError, Field, Group, rotation_matrix
 
 LOCAL_ROTATIONS = {"rx": 3, "ry": 4, "rz": 5}
@@ -32,6 +33,10 @@ LINE_FIELDS = (
     Field("release", "moment-free ends: {start: ball, end: [rz]} (ball/pin/hinge = all rotations; "
           "or local rotations rx, ry, rz)", kind="release", required=False),
 )
+
+# structural damping: every stiffness of the member becomes stiffness * (1 + i eta)
+LOSS_FACTOR = Field("loss_factor", "structural loss factor eta (complex modulus E (1 + i eta)), "
+                    "default 0", required=False, check="nonnegative")
 
 
 @dataclass(frozen=True)
@@ -121,6 +126,9 @@ class LineElement(Element):
         self.leak = np.linalg.norm(full @ (np.eye(6) - sel @ sel.T), axis=1)
         self.released = self._releases()
         self.active_behaviours = self._select_behaviours()
+        # kept apart from the behaviour data: the group applies it, scaled by a
+        # damping level, so the undamped member stays exactly real
+        self.loss_factor = float(self.values.get("loss_factor") or 0.0)
 
     def _releases(self) -> frozenset:
         spec = self.values.get("release") or {}
@@ -179,10 +187,21 @@ class MissingProperty(ElementError):
 
 
 class LineGroup(Group):
-    """Vectorised evaluation of line members sharing one signature."""
+    """Vectorised evaluation of line members sharing one signature.
 
-    def __init__(self, elements):
+    ``damping_level`` scales the members' loss factors (1: as specified, 0:
+    undamped).  With a loss factor eta the member's stiffnesses are
+    ``stiffness * (1 + i eta)``, so the kernel argument ``z = w2 * zfac`` and
+    the load parameter ``p`` are divided by ``1 + i eta`` (complex); undamped
+    groups keep real data and real arithmetic.
+    """
+
+    def __init__(self, elements, damping_level=1.0):
         self.elements = elements
+        self.damping_level = float(damping_level)
+        eta = self.damping_level * np.array([getattr(e, "loss_factor", 0.0) for e in elements])
+        self.damped = bool(np.any(eta > 0))
+        factor = 1.0 + 1j * eta
         first = elements[0]
         self.names = sorted(first.active_behaviours)
         released = first.released
@@ -196,13 +215,21 @@ class LineGroup(Group):
             data = np.array([e.active_behaviours[name][:2] for e in elements], float)
             p = [e.active_behaviours[name][2] for e in elements]
             p = None if all(v is None for v in p) else np.array([v or 0.0 for v in p])
+            stiff, zfac = data[:, 0], data[:, 1]
+            if self.damped:
+                stiff, zfac = stiff * factor, zfac / factor
+                p = None if p is None else p / factor
             keep = [i for i, d in enumerate(b.dofs) if d not in released]
             drop = [i for i, d in enumerate(b.dofs) if d in released]
-            self.parts.append((b, data[:, 0], data[:, 1], p, keep, drop))
+            self.parts.append((b, stiff, zfac, p, keep, drop))
             kept_local += [b.dofs[i] for i in keep]
         self.kept_local = kept_local
         lam = np.array([e.lam for e in elements])
         self.lam = lam[:, kept_local, :]  # (n, t, d)
+
+    def at_damping(self, level):
+        """The same members with their loss factors scaled by ``level``."""
+        return LineGroup(self.elements, level)
 
     def _scale(self, part, k, idx):
         """Dimensional form of kernel matrices restricted to kernel DOFs idx."""
@@ -268,6 +295,8 @@ class LineGroup(Group):
 
     def count(self, w2):
         """J0 of the members as condensed: clamped count + released-block negatives."""
+        if self.damped:
+            raise AnalysisError("Wittrick-Williams counting applies to undamped members only")
         total = 0
         for part in self.parts:
             b, _, zfac, p, _, _ = part
@@ -314,7 +343,9 @@ class LineGroup(Group):
                 # computed from the entries it would cancel near the poles
                 z = np.broadcast_to(z, zfac.shape)
                 sign = sign * np.prod(-np.sign(z) if np.isrealobj(z) else -z / np.abs(z))
-                logabs += float(np.sum(np.log(np.abs(z)) + 2 * np.log(stiff / self.length)))
+                if np.iscomplexobj(stiff):  # a complex modulus: its phase, squared
+                    sign = sign * np.prod((stiff / np.abs(stiff)) ** 2)
+                logabs += float(np.sum(np.log(np.abs(z)) + 2 * np.log(np.abs(stiff) / self.length)))
             elif mode == "numeric":
                 det = np.linalg.det(self._blocks(part, w2)[1])
                 sign = sign * np.prod(det / np.abs(det))

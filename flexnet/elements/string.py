@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from .base import Field
-from .line import LINE_FIELDS, LineElement
+from .line import LINE_FIELDS, LOSS_FACTOR, LineElement
 
 
 class String(LineElement):
@@ -18,6 +18,7 @@ class String(LineElement):
     fields = (LINE_FIELDS[0], LINE_FIELDS[1]) + (
         Field("tension", "tension force", check="positive"),
         Field("mass", "mass per unit length", check="positive"),
+        LOSS_FACTOR,
     )
 
     def behaviour_data(self):

@@ -292,25 +292,48 @@ class PreciseCharacteristic:
 # roots in a window
 # --------------------------------------------------------------------------
 
-def _fit_roots(mp, F, centre, half, npts, work):
-    """Real roots of the degree npts-1 Chebyshev interpolant of F on centre +- half."""
-    with mp.workdps(work + npts):
+def _fit_roots(mp, F, centre, half, npts, work, count):
+    """The ``count`` roots of F nearest ``centre`` (within centre +- half/2).
+
+    F is interpolated at ``npts`` Chebyshev points of centre + half * t,
+    t in [-1, 1] (monomial coefficients in t); the power sums of the
+    interpolant's roots inside |t| = 1 come from the trapezoidal rule for
+    (1 / 2 pi i) * contour integral of t**j p'/p, and Newton's identities
+    turn them into a polynomial of degree ``count`` whose roots are the
+    wanted ones.  The integral's zeroth sum must round to ``count``: it
+    counts the roots inside the circle.
+    """
+    prec = work + npts
+    with mp.workdps(prec):
         ts = [mp.cos(mp.pi * (j + mp.mpf(0.5)) / npts) for j in range(npts)]
         xs = [centre + half * t for t in ts]
-    vals = [F(x, dps=work + npts) for x in xs]
-    with mp.workdps(work + npts):
+    vals = [F(x, dps=prec) for x in xs]
+    with mp.workdps(prec):
         V = mp.matrix([[t**m for m in range(npts)] for t in ts])
         coef = mp.lu_solve(V, mp.matrix(vals))
-        cs = [coef[m] for m in range(npts)][::-1]
-        while len(cs) > 1 and cs[0] == 0:
-            cs = cs[1:]
-        rts = mp.polyroots(cs, maxsteps=400, extraprec=2 * (work + npts))
-        out = []
-        for r in rts:
-            r = mp.mpc(r)
-            if abs(mp.im(r)) < mp.mpf(10) ** (-(work // 8)) and abs(mp.re(r)) <= 1:
-                out.append(centre + half * mp.re(r))
-    return sorted(out)
+        c = [coef[m] for m in range(npts)]
+        dc = [m * c[m] for m in range(1, npts)]
+        n_circle = work + 20
+        sums = [mp.mpf(0)] * (count + 1)
+        for j in range(n_circle):
+            t = mp.expjpi(2 * mp.mpf(j) / n_circle)
+            ratio = t * mp.polyval(dc[::-1], t) / mp.polyval(c[::-1], t)
+            tp = mp.mpf(1)
+            for i in range(count + 1):
+                sums[i] += ratio * tp
+                tp *= t
+        sums = [s / n_circle for s in sums]
+        inside = mp.re(sums[0])
+        if abs(inside - count) > mp.mpf("0.01"):
+            return None, int(mp.nint(inside))
+        # Newton's identities: e_j from power sums s_1..s_k
+        e = [mp.mpf(1)]
+        for j in range(1, count + 1):
+            e.append(sum((-1) ** (i - 1) * e[j - i] * sums[i] for i in range(1, j + 1)) / j)
+        poly = [(-1) ** j * e[j] for j in range(count + 1)]
+        roots = mp.polyroots(poly, maxsteps=200, extraprec=prec) if count > 1 else [-poly[1]]
+        roots = [mp.re(r) for r in (roots if isinstance(roots, list) else [roots])]
+        return sorted(centre + half * r for r in roots), count
 
 
 def window_roots(F, omega, count, half=WINDOW, dps=None, spacing=1e-3):
@@ -341,15 +364,16 @@ def window_roots(F, omega, count, half=WINDOW, dps=None, spacing=1e-3):
     mp = F.mp
     dps = F.dps if dps is None else dps
     work = max(count, 1) * dps + 20
-    ratio = max(spacing / half, 10.0)
-    npts = count + 4 + int(np.ceil(work / np.log10(ratio)))
+    ratio = max(spacing / half, 1e3)
+    npts = count + 6 + int(np.ceil(work / np.log10(ratio / 3)))
     centre = mp.mpf(omega)
     h = centre * mp.mpf(half)
-    first = _fit_roots(mp, F, centre, h, npts, work)
-    second = _fit_roots(mp, F, centre, h, npts + 6, work)
-    if len(first) != count or len(second) != count:
+    first, n1 = _fit_roots(mp, F, centre, h, npts, work, count)
+    second, n2 = _fit_roots(mp, F, centre, h, npts + 6, work, count)
+    if first is None or second is None:
         raise AnalysisError(f"high-precision refinement near omega = {omega:.15g}: found "
-                            f"{len(second)} roots of F where the count gives {count}")
+                            f"{n2 if second is None else n1} roots of F where the count gives "
+                            f"{count}")
     err = max((abs(a - b) / centre for a, b in zip(first, second)), default=mp.mpf(0))
     if err > mp.mpf(10) ** (-(dps - 5)):
         raise AnalysisError(f"high-precision refinement near omega = {omega:.15g} did not "

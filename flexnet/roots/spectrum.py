@@ -174,6 +174,11 @@ class Spectrum:
                 # close the bracket tightly around x so the count certifies it
                 left, right = max(left, x - width), min(right, x + width)
             jl, jr = self.count(left), self.count(right)
+            # counts within ~1e-12 of an (exactly) repeated root are at the
+            # rounding level and can be non-monotone; the interval's end
+            # counts are the certified ones, so clamp to them
+            jl = min(max(jl, ja), jb)
+            jr = min(max(jr, jl), jb)
             rest = [(right, b, 0)] if jr < jb else []
             if jl > ja:
                 stack += rest + [(a, left, 0)]  # a root below x: do it first
@@ -232,7 +237,9 @@ class Spectrum:
         if b - a > self.rtol * b:
             try:
                 best = brentq(g, a, b, xtol=1e-300, rtol=max(self.rtol, 4.5e-16), maxiter=300)
-            except RuntimeError:
+            except (RuntimeError, ValueError):
+                # ValueError: g has one sign at both ends (an end at rounding
+                # distance from a root); the count-driven bisection below decides
                 pass
             while bracket[1] - bracket[0] > 2.5 * self.rtol * bracket[1]:
                 g(0.5 * (bracket[0] + bracket[1]))  # bisection fallback

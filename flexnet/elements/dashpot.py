@@ -1,0 +1,115 @@
+"""Viscous dampers: translational and rotational dashpots.
+
+A dashpot adds ``s * C`` to the dynamic stiffness ``K(s)``.  That is not a
+function of ``w2 = -s**2`` alone, so a dashpot group gives nothing to
+``matrices(w2)`` (zeros) and declares its damping matrix instead
+(:meth:`DashpotGroup.damping_matrices`); :meth:`flexnet.assembly.System.matrix`
+adds ``s * C`` from the groups that have one.  A damped model has no
+Wittrick-Williams count (its natural frequencies are complex); see
+:mod:`flexnet.analysis.damping`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .base import DOF_NAMES, Element, Field, LumpedGroup, ROTATIONS, TRANSLATIONS
+
+
+def _embed(block3, offset, geometry):
+    six = np.zeros((6, 6))
+    six[offset:offset + 3, offset:offset + 3] = block3
+    sel = geometry.selector(DOF_NAMES)
+    return sel.T @ six @ sel
+
+
+class DashpotGroup(LumpedGroup):
+    """Dashpots evaluated together: ``K = 0``, damping ``C`` (times ``damping_level``).
+
+    A lumped group (finitely many DOFs, no clamped frequencies) with zero
+    stiffness and mass.
+    """
+
+    damped = True
+
+    def __init__(self, dofs, damping, damping_level=1.0):
+        self.dofs = np.asarray(dofs, dtype=int).reshape(len(damping), -1)
+        self._damping = np.asarray(damping, dtype=float)
+        self.stiffness = self.mass = np.zeros_like(self._damping)
+        self.damping_level = float(damping_level)
+        self.damped = self.damping_level > 0
+
+    def matrices(self, w2):
+        return np.zeros(np.shape(w2) + self._damping.shape)
+
+    def damping_matrices(self):
+        """(n, d, d) viscous damping matrices (force per velocity)."""
+        return self.damping_level * self._damping
+
+    def at_damping(self, level):
+        """The same dashpots with coefficients scaled by ``level``."""
+        return DashpotGroup(self.dofs, self._damping, level)
+
+    def touched(self):
+        # a dashpot gives neither stiffness nor inertia: the directions it acts
+        # on must be carried by other elements
+        return np.zeros_like(self._damping)
+
+
+class Dashpot(Element):
+    """Translational viscous damper to ground (one node) or between two nodes.
+
+    Force ``c * v`` along ``dof`` or ``direction`` opposing the (relative)
+    velocity ``v``.
+    """
+
+    kind = "dashpot"
+    doc = "translational viscous damper to ground (one node) or between two nodes"
+    offset = 0
+    names = TRANSLATIONS
+    fields = (
+        Field("nodes", "one node (to ground) or two", kind="nodes"),
+        Field("damping", "damping coefficient c (force per velocity)", check="positive"),
+        Field("dof", "direction as a DOF name: ux, uy or uz", kind="dof", required=False,
+              check="translation"),
+        Field("direction", "direction vector (instead of dof)", kind="vector", required=False),
+    )
+
+    @classmethod
+    def check_fields(cls, values):
+        if ("dof" in values) == ("direction" in values):
+            return "give exactly one of 'dof' and 'direction'"
+        return None
+
+    @property
+    def nodes(self):
+        return tuple(self.values["nodes"])
+
+    def setup(self):
+        d = self.values.get("direction")
+        if d is None:
+            d = np.eye(3)[self.names.index(self.values["dof"])]
+        d = np.asarray(d, float) / np.linalg.norm(d)
+        c = _embed(self.values["damping"] * np.outer(d, d), self.offset, self.geometry)
+        self.damping = c if len(self.nodes) == 1 else np.block([[c, -c], [-c, c]])
+
+    @classmethod
+    def group(cls, elements):
+        geo = elements[0].geometry
+        dofs = [np.concatenate([geo.dofs(n) for n in e.nodes]) for e in elements]
+        return DashpotGroup(dofs, [e.damping for e in elements])
+
+
+class RotationalDashpot(Dashpot):
+    """Rotational viscous damper: moment ``c * (angular velocity)`` about an axis."""
+
+    kind = "rotational_dashpot"
+    doc = "rotational viscous damper to ground (one node) or between two nodes"
+    offset = 3
+    names = ROTATIONS
+    fields = (
+        Field("nodes", "one node (to ground) or two", kind="nodes"),
+        Field("damping", "damping coefficient c (moment per angular velocity)", check="positive"),
+        Field("dof", "axis as a DOF name: rx, ry or rz", kind="dof", required=False,
+              check="rotation"),
+        Field("direction", "axis vector (instead of dof)", kind="vector", required=False),
+    )
