@@ -40,6 +40,29 @@ def model_share(count, n=20):
     return build / total
 
 
+def _burn(n):
+    s = 0
+    for i in range(n):
+        s += i * i
+    return s
+
+
+def machine_speedup(workers, n=4_000_000):
+    """Speed-up of a pure-CPU task on ``workers`` processes: what this machine allows now
+    (other jobs on the cores lower it); the peer the sweep's speed-up is read against."""
+    from concurrent.futures import ProcessPoolExecutor
+    t0 = time.perf_counter()
+    for _ in range(workers):
+        _burn(n)
+    serial = time.perf_counter() - t0
+    with ProcessPoolExecutor(workers) as ex:
+        list(ex.map(_burn, [1] * workers))
+        t0 = time.perf_counter()
+        list(ex.map(_burn, [n] * workers))
+        parallel = time.perf_counter() - t0
+    return serial / parallel
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--points", type=int, default=1000)
@@ -80,6 +103,8 @@ def main():
     for label, w, dt, _ in runs:
         print(f"{label:<14} {w:>7} {dt:>9.1f} {n / dt:>9.2f} {base / dt:>9.2f} {base / dt / w:>10.2f}")
     print(f"\nrows identical across executors: {same}")
+    print(f"peer: a pure-CPU task on {args.workers} processes gets a speed-up of "
+          f"{machine_speedup(args.workers):.2f} on this machine right now")
 
 
 if __name__ == "__main__":

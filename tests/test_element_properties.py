@@ -69,6 +69,32 @@ MODELS = {
 }
 MODELS["spring"] = MODELS["point_mass"]
 MODELS["rotational_spring"] = MODELS["rotary_inertia"]
+MODELS["dashpot"] = """
+      dofs: [ux, uy]
+      nodes: {a: [0, 0], b: [1, 0]}
+      elements:
+        m: {kind: point_mass, node: a, mass: 2}
+        n: {kind: point_mass, node: b, mass: 1}
+        k: {kind: spring, nodes: [a, b], stiffness: 5, direction: [1, 1, 0]}
+        g: {kind: spring, nodes: [a], stiffness: 2, dof: ux}
+        h: {kind: spring, nodes: [b], stiffness: 2, dof: uy}
+        l: {kind: spring, nodes: [a], stiffness: 3, dof: uy}
+        o: {kind: spring, nodes: [b], stiffness: 1, dof: ux}
+        c: {kind: dashpot, nodes: [a, b], damping: 0.3, dof: ux}
+      ports: {p: {actuator: {node: a, dof: ux}}}
+    """
+MODELS["rotational_dashpot"] = """
+      dofs: [rz]
+      nodes: {a: [0, 0]}
+      elements:
+        j: {kind: rotary_inertia, node: a, inertia: 2}
+        k: {kind: rotational_spring, nodes: [a], stiffness: 5, dof: rz}
+        c: {kind: rotational_dashpot, nodes: [a], damping: 0.4, dof: rz}
+      ports: {p: {actuator: {node: a, dof: rz}}}
+    """
+# viscous damping makes K depend on s, not on s^2 alone, and counting (real
+# symmetric K on the imaginary axis) applies to undamped models only
+DAMPED = {"dashpot", "rotational_dashpot"}
 
 
 def test_every_kind_is_covered():
@@ -77,7 +103,14 @@ def test_every_kind_is_covered():
 
 @pytest.fixture(params=sorted(MODELS))
 def system(request):
-    return model_from(MODELS[request.param]).system()
+    sy = model_from(MODELS[request.param]).system()
+    sy.kind = request.param
+    return sy
+
+
+def undamped_only(system):
+    if system.kind in DAMPED:
+        pytest.skip("viscous damping: K depends on s itself and is not counted")
 
 
 S_VALUES = [0.6 + 1.7j, -2.0 + 0.3j, 9j, 1.5, 0.02 + 30j]
@@ -90,6 +123,7 @@ def test_symmetric(system):
 
 
 def test_branch_independence_and_conjugation(system):
+    undamped_only(system)
     for s in S_VALUES:
         k = system.matrix(s)
         tol = 1e-12 * np.abs(k).max()
@@ -98,6 +132,7 @@ def test_branch_independence_and_conjugation(system):
 
 
 def test_static_limit_is_continuous(system):
+    undamped_only(system)
     # K(i eps) = K(0) - eps^2 M0 + O(eps^4): no 0/0 or series seam at s = 0
     k0 = system.matrix(0.0)
     assert np.isrealobj(k0) and np.all(np.isfinite(k0))
@@ -105,6 +140,15 @@ def test_static_limit_is_continuous(system):
     for eps in (1e-2, 1e-4, 1e-6):
         np.testing.assert_allclose(system.matrix(1j * eps), k0 - eps**2 * m0, rtol=0,
                                    atol=1e-13 * np.abs(k0).max() + eps**4 * np.abs(m0).max())
+
+
+def test_conjugation_of_damped_kinds(system):
+    if system.kind not in DAMPED:
+        pytest.skip("undamped kinds: covered with branch independence")
+    for s in S_VALUES:
+        k = system.matrix(s)
+        np.testing.assert_allclose(system.matrix(np.conj(s)), np.conj(k), rtol=0,
+                                   atol=1e-12 * np.abs(k).max())
 
 
 def test_derivative_against_finite_differences(system):
@@ -116,6 +160,7 @@ def test_derivative_against_finite_differences(system):
 
 
 def test_mass_from_derivative_is_positive_semidefinite(system):
+    undamped_only(system)
     # -dK/dw2 at w2 = 0 is the static mass matrix: symmetric, PSD
     m0 = -system.derivative_w2(0.0)
     w = np.linalg.eigvalsh(0.5 * (m0 + m0.T))
@@ -123,6 +168,7 @@ def test_mass_from_derivative_is_positive_semidefinite(system):
 
 
 def test_count_agrees_with_scan(system):
+    undamped_only(system)
     spectrum = Spectrum(system)
     roots = spectrum.first(3)
     top = 1.2 * roots[-1].omega

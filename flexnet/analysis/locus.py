@@ -150,7 +150,8 @@ class ClosedLoop:
         """``(F phase, log|F|, G)`` at ``s``, F = det K times member characteristic functions."""
         self.evaluations += 1
         w2 = complex(-s * s)
-        k = self.system.matrix_w2(w2)
+        # matrix(s), not matrix_w2: dashpots make K depend on s itself
+        k = self.system.matrix(s) if self.system.damped else self.system.matrix_w2(w2)
         if not isinstance(k, np.ndarray):
             k = k.toarray()
         if not np.all(np.isfinite(k)):
