@@ -111,12 +111,13 @@ def _table(res, model, args, seconds):
 def _analyze(args):
     import flexnet
     overrides = _overrides(args.set)
+    _outputs.check_out(args)
     t0 = time.perf_counter()
     model = flexnet.load(args.spec, overrides)
     res = flexnet.analyze(model, port=args.port, count=args.count)
     seconds = time.perf_counter() - t0
     if getattr(args, "out", None):
-        _outputs.save_pole_zero(res, args.out)
+        _outputs.save_pole_zero(res, args.out, args.force)
     if args.json:
         out = res.as_dict()
         out.update(spec=args.spec, name=model.spec.name,

@@ -44,6 +44,7 @@ def add_arguments(a):
     g.add_argument("--gains", metavar="START:STOP:N", help="N gains, logarithmically spaced")
     a.add_argument("--radius", type=float, metavar="R", help="every root with |s| <= R")
     a.add_argument("--out", metavar="FILE", help="plot the locus (file type from the suffix)")
+    a.add_argument("--force", action="store_true", help="replace an existing --out file")
 
 
 def _table(res, model, seconds):
@@ -76,12 +77,14 @@ def run(args):
         count = DEFAULT_COUNT
     fb = Feedback(args.feedback, rate=args.rate, zero=args.zero, pole=args.pole,
                   delay=args.delay)
+    from .cli_outputs import check_out
+    check_out(args)
     t0 = time.perf_counter()
     model = flexnet.load(args.spec, _overrides(args.set))
     res = root_locus(model, args.port, gains, feedback=fb, radius=args.radius, count=count)
     seconds = time.perf_counter() - t0
     if args.out:
-        save_plot(res, args.out)
+        save_plot(res, args.out, args.force)
     if args.json:
         out = res.as_dict()
         out.update(spec=args.spec, seconds=seconds)
@@ -91,7 +94,7 @@ def run(args):
     return 0
 
 
-def save_plot(res, path):
+def save_plot(res, path, force=False):
     """Draw ``res.plot()`` into ``path`` (matplotlib, Agg backend)."""
     try:
         import matplotlib
@@ -102,8 +105,8 @@ def save_plot(res, path):
     fig, ax = plt.subplots(figsize=(6, 6))
     res.plot(ax=ax)
     ax.legend(loc="lower left")
-    fig.savefig(path)
-    plt.close(fig)
+    from .plot import save
+    save(fig, path, force=force, bbox_inches=None)
 
 
 LOCUS_COMMAND = ("exact root locus of a port under rate, position, pd or lead feedback",

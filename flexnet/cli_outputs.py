@@ -33,19 +33,28 @@ def _common(a, count=False):
         a.add_argument("--count", type=_positive_int, default=6, help="how many modes (default 6)")
     a.add_argument("--json", action="store_true", help="print one JSON object")
     a.add_argument("--out", metavar="FILE", help="also draw a picture (type from the suffix: .png, .pdf, .svg)")
+    a.add_argument("--force", action="store_true", help="replace an existing --out file")
+
+
+def check_out(args):
+    """Refuse a bad or existing ``--out`` before any computation."""
+    if getattr(args, "out", None):
+        from .io import check_output_path
+        check_output_path(args.out, getattr(args, "force", False))
 
 
 def _load(args):
     import flexnet
     from .cli import _overrides
+    check_out(args)
     return flexnet.load(args.spec, _overrides(args.set))
 
 
-def _save(draw, path):
+def _save(draw, path, force=False):
     from .plot import save
     axes = draw()
     first = np.atleast_1d(axes)[0] if not hasattr(axes, "figure") else axes
-    save(first.figure, path)
+    save(first.figure, path, force=force)
 
 
 def _fmt(x):
@@ -66,7 +75,7 @@ def run_response(args):
     model = _load(args)
     res = frequency_response(model, args.port, grid)
     if args.out:
-        _save(res.plot, args.out)
+        _save(res.plot, args.out, args.force)
     if args.json:
         print(json.dumps(dict(res.as_dict(), spec=args.spec, name=model.spec.name), indent=2))
         return 0
@@ -107,7 +116,7 @@ def run_reduce(args):
         lo, hi = rm.error["band"]
         grid = np.geomspace(max(lo, 1e-6 * hi), 4 * hi, 600)
         exact = frequency_response(model, rm.port, grid)
-        _save(lambda: exact.plot(reduced=(rm,)), args.out)
+        _save(lambda: exact.plot(reduced=(rm,)), args.out, args.force)
     if args.json:
         print(json.dumps(dict(rm.as_dict(), spec=args.spec, name=model.spec.name), indent=2))
         return 0
@@ -136,7 +145,7 @@ def run_modes(args):
     model = _load(args)
     ms = mode_shapes(model, count=args.count, points=args.points)
     if args.out:
-        _save(ms.plot, args.out)
+        _save(ms.plot, args.out, args.force)
     if args.json:
         print(json.dumps(dict(ms.as_dict(), spec=args.spec), indent=2))
         return 0
@@ -157,10 +166,11 @@ def add_analyze_arguments(a):
     from .cli import add_spec_arguments
     add_spec_arguments(a)
     a.add_argument("--out", metavar="FILE", help="draw the pole-zero map (type from the suffix)")
+    a.add_argument("--force", action="store_true", help="replace an existing --out file")
 
 
-def save_pole_zero(result, path):
-    _save(result.plot, path)
+def save_pole_zero(result, path, force=False):
+    _save(result.plot, path, force)
 
 
 RESPONSE_COMMAND = ("exact frequency response G(i omega) of a port", add_response_arguments,

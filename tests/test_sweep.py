@@ -28,7 +28,9 @@ from reference import paper_models as ref
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = ROOT / "specs"
 HUB = SPECS / "hub_beams.yaml"
-FIGURES = Path(os.environ.get("FLEXNET_SWEEP_FIGURES", "/tmp/flexnet_sweep_figures"))
+# pictures for a person to look at: $FLEXNET_SWEEP_FIGURES, else a fresh folder per run
+FIGURES = Path(os.environ.get("FLEXNET_SWEEP_FIGURES")
+               or __import__("tempfile").mkdtemp(prefix="flexnet_sweep_figures_"))
 CLI = [sys.executable, "-c", "import sys; from flexnet.cli import main; sys.exit(main(sys.argv[1:]))"]
 
 
@@ -385,7 +387,7 @@ def test_fig5_rigid_frame_pattern_against_r(tmp_path, capsys):
                        capsys)
     assert code == 0, err
     assert (tmp_path / "direct.png").exists()
-    code, _, err = run(["plot", out, "--out", png], capsys)
+    code, _, err = run(["plot", out, "--out", png, "--force"], capsys)
     assert code == 0, err
     assert png.stat().st_size > 10_000
     res = flexnet.sweep.read(out)

@@ -16,14 +16,19 @@ def pyplot():
     return plt
 
 
-def save(fig, path):
-    """Save a figure; the file type comes from the suffix of ``path``."""
+def save(fig, path, force=False, **savefig_options):
+    """Save a figure, atomically; the file type comes from the suffix of ``path``.
+
+    An existing file is replaced only with ``force`` (see :mod:`flexnet.io`).
+    """
     from pathlib import Path
     from ..errors import UsageError
+    from ..io import atomic_write
     suffix = Path(path).suffix.lower().lstrip(".")
     plt = pyplot()
     if suffix not in fig.canvas.get_supported_filetypes():
         raise UsageError(f"--out {path}: unknown picture type '.{suffix}' "
                          f"(use one of: {', '.join(sorted(fig.canvas.get_supported_filetypes()))})")
-    fig.savefig(path, dpi=120, bbox_inches="tight")
+    options = {"dpi": 120, "bbox_inches": "tight", **savefig_options}
+    atomic_write(path, lambda fh: fig.savefig(fh, format=suffix, **options), force=force)
     plt.close(fig)

@@ -62,7 +62,9 @@ def run_sweep(args) -> int:
     from .plot import _mpl, save_figure
     from .run import SweepIncomplete, sweep
     if args.plot:
+        from ..io import check_output_path
         _mpl()                      # fail now, not after an hour of sweeping
+        check_output_path(args.plot, args.force)
     try:
         res = sweep(args.spec, args.param or None, sample=args.sample, points=args.points,
                     seed=args.seed, fixed=_overrides(args.set), port=args.port,
@@ -79,7 +81,7 @@ def run_sweep(args) -> int:
         return EXIT_INTERRUPTED
     failed = res.failed
     if args.plot:
-        save_figure(res, args.plot)
+        save_figure(res, args.plot, force=args.force)
     if not args.quiet:
         print(f"{len(res)} points, {len(failed)} failed -> {args.out}", file=sys.stderr)
         for p in failed[:5]:
@@ -93,6 +95,7 @@ def run_sweep(args) -> int:
 def add_plot_arguments(a):
     a.add_argument("table", help="a sweep table (.csv or .parquet) from flexnet sweep")
     a.add_argument("--out", required=True, metavar="FILE", help="image file (.png, .pdf, .svg)")
+    a.add_argument("--force", action="store_true", help="replace an existing --out file")
     a.add_argument("--kind", choices=("pattern", "locus"), default="pattern",
                    help="pattern: omega against the parameter; locus: roots in the s-plane")
     a.add_argument("--x", help="parameter on the horizontal axis, or 'point' (one column each)")
@@ -102,13 +105,15 @@ def add_plot_arguments(a):
 
 
 def run_plot(args) -> int:
+    from ..io import check_output_path
     from .plot import save_figure
     from .result import SweepResult
+    check_output_path(args.out, args.force)
     res = SweepResult.read(args.table)
     options = {"x": args.x, "by": tuple(args.by) if args.by else None, "count": args.count}
     if args.kind == "pattern":
         options["ymax"] = args.ymax
-    save_figure(res, args.out, kind=args.kind, **options)
+    save_figure(res, args.out, kind=args.kind, force=args.force, **options)
     return 0
 
 

@@ -186,12 +186,14 @@ def _colours(n):
     return [cmap(i / max(n - 1, 1)) if n > 10 else cmap(i) for i in range(max(n, 1))]
 
 
-def save_figure(result, path, kind="pattern", size=(7.0, 5.0), dpi=120, **options):
+def save_figure(result, path, kind="pattern", size=(7.0, 5.0), dpi=120, force=False, **options):
     """Draw ``result`` on a new figure (no pyplot state) and save it to ``path``."""
     _mpl()
     from matplotlib.figure import Figure
     fig = Figure(figsize=size, layout="constrained")
     ax = fig.subplots()
     result.plot(ax=ax, kind=kind, **options)
-    fig.savefig(path, dpi=dpi)
+    from ..io import atomic_write
+    fmt = str(path).rsplit(".", 1)[-1].lower()
+    atomic_write(path, lambda fh: fig.savefig(fh, format=fmt, dpi=dpi), force=force)
     return fig
