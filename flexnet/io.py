@@ -15,7 +15,7 @@ import tempfile
 
 from .errors import UsageError
 
-__all__ = ["check_output_path", "atomic_write"]
+__all__ = ["check_output_path", "atomic_write", "fsync_dir"]
 
 
 def check_output_path(path, force: bool = False, option: str = "--force") -> str:
@@ -109,12 +109,12 @@ def atomic_write(path, data, force: bool = False, mode: int = 0o644) -> str:
         except FileNotFoundError:
             pass
         raise
-    _fsync_dir(folder)
+    fsync_dir(folder)
     return name
 
 
-def _fsync_dir(folder):
-    # make the rename itself durable; not possible on every platform
+def fsync_dir(folder):
+    """fsync a directory so a rename in it is durable (not possible everywhere)."""
     try:
         fd = os.open(folder, os.O_RDONLY)
     except OSError:

@@ -12,14 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import DOF_NAMES, Element, Field, LumpedGroup, ROTATIONS, TRANSLATIONS
-
-
-def _embed(block3, offset, geometry):
-    six = np.zeros((6, 6))
-    six[offset:offset + 3, offset:offset + 3] = block3
-    sel = geometry.selector(DOF_NAMES)
-    return sel.T @ six @ sel
+from .base import Element, Field, LumpedGroup, ROTATIONS, TRANSLATIONS
+from .lumped import check_direction, directional
 
 
 class DashpotGroup(LumpedGroup):
@@ -76,21 +70,14 @@ class Dashpot(Element):
 
     @classmethod
     def check_fields(cls, values):
-        if ("dof" in values) == ("direction" in values):
-            return "give exactly one of 'dof' and 'direction'"
-        return None
+        return check_direction(values)
 
     @property
     def nodes(self):
         return tuple(self.values["nodes"])
 
     def setup(self):
-        d = self.values.get("direction")
-        if d is None:
-            d = np.eye(3)[self.names.index(self.values["dof"])]
-        d = np.asarray(d, float) / np.linalg.norm(d)
-        c = _embed(self.values["damping"] * np.outer(d, d), self.offset, self.geometry)
-        self.damping = c if len(self.nodes) == 1 else np.block([[c, -c], [-c, c]])
+        self.damping = directional(self, self.values["damping"])
 
     @classmethod
     def group(cls, elements):

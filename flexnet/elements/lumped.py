@@ -14,6 +14,24 @@ def _embed(block3, offset, geometry):
     return sel.T @ six @ sel
 
 
+def directional(element, coefficient):
+    """``coefficient * d d^T`` along the element's ``dof``/``direction`` on
+    translations or rotations, to ground (one node) or between two nodes."""
+    d = element.values.get("direction")
+    if d is None:
+        d = np.eye(3)[element.names.index(element.values["dof"])]
+    d = np.asarray(d, float) / np.linalg.norm(d)
+    k = _embed(coefficient * np.outer(d, d), element.offset, element.geometry)
+    return k if len(element.nodes) == 1 else np.block([[k, -k], [-k, k]])
+
+
+def check_direction(values):
+    """Exactly one of ``dof`` and ``direction``."""
+    if ("dof" in values) == ("direction" in values):
+        return "give exactly one of 'dof' and 'direction'"
+    return None
+
+
 class _Lumped(Element):
     @classmethod
     def group(cls, elements):
@@ -58,24 +76,14 @@ class _Spring(_Lumped):
 
     @classmethod
     def check_fields(cls, values):
-        if ("dof" in values) == ("direction" in values):
-            return "give exactly one of 'dof' and 'direction'"
-        return None
+        return check_direction(values)
 
     @property
     def nodes(self):
         return tuple(self.values["nodes"])
 
     def setup(self):
-        d = self.values.get("direction")
-        if d is None:
-            d = np.eye(3)[self.names.index(self.values["dof"])]
-        d = np.asarray(d, float) / np.linalg.norm(d)
-        k = _embed(self.values["stiffness"] * np.outer(d, d), self.offset, self.geometry)
-        if len(self.nodes) == 1:
-            self.stiffness = k
-        else:
-            self.stiffness = np.block([[k, -k], [-k, k]])
+        self.stiffness = directional(self, self.values["stiffness"])
         self.mass = np.zeros_like(self.stiffness)
 
 

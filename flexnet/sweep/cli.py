@@ -7,7 +7,6 @@ interrupted (Ctrl-C; finished points are saved).
 """
 from __future__ import annotations
 
-import argparse
 import sys
 
 EXIT_FAILED_POINTS = 1
@@ -15,17 +14,8 @@ EXIT_INCOMPLETE = 3
 EXIT_INTERRUPTED = 130
 
 
-def _positive_int(text):
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {n}")
-    return n
-
-
 def add_sweep_arguments(a):
+    from ..cli import _positive_int  # here: flexnet.cli imports this module
     a.add_argument("spec", help="structure spec (YAML)")
     a.add_argument("--param", action="append", default=[], metavar="NAME=RANGE",
                    help="swept parameter: START:STOP:N, log:START:STOP:N or v1,v2,... "
@@ -93,6 +83,7 @@ def run_sweep(args) -> int:
 
 
 def add_plot_arguments(a):
+    from ..cli import _positive_int
     a.add_argument("table", help="a sweep table (.csv or .parquet) from flexnet sweep")
     a.add_argument("--out", required=True, metavar="FILE", help="image file (.png, .pdf, .svg)")
     a.add_argument("--force", action="store_true", help="replace an existing --out file")

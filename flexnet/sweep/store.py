@@ -26,6 +26,7 @@ import os
 from pathlib import Path
 
 from ..errors import UsageError
+from ..io import fsync_dir
 
 FIXED_COLUMNS = ("point", "kind", "index", "omega", "re", "im", "message")
 KINDS = ("pole", "zero", "natural", "response", "error")
@@ -271,17 +272,6 @@ def write_table(path, cols, rows):
     finally:
         if tmp.exists():
             tmp.unlink()
-    _fsync_dir(path.parent)
+    fsync_dir(path.parent)
 
 
-def _fsync_dir(folder):
-    try:
-        fd = os.open(folder, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
