@@ -108,13 +108,25 @@ def _table(res, model, args, seconds):
     return "\n".join(lines)
 
 
+def _add_precision_arguments(a):
+    a.add_argument("--precision", choices=("double", "high"), default="double",
+                   help="high: decide cancellations and near pole-zero pairs with roots "
+                        "computed in mpmath at --dps digits (small models)")
+    a.add_argument("--dps", type=_positive_int, default=40,
+                   help="digits of --precision high (default 40)")
+
+
 def _analyze(args):
     import flexnet
     overrides = _overrides(args.set)
     _outputs.check_out(args)
     t0 = time.perf_counter()
     model = flexnet.load(args.spec, overrides)
-    res = flexnet.analyze(model, port=args.port, count=args.count)
+    if getattr(args, "precision", "double") == "high":
+        from .analysis.polezero import pole_zero
+        res = pole_zero(model, args.port, args.count, precision="high", dps=args.dps)
+    else:
+        res = flexnet.analyze(model, port=args.port, count=args.count)
     seconds = time.perf_counter() - t0
     if getattr(args, "out", None):
         _outputs.save_pole_zero(res, args.out, args.force)
@@ -135,7 +147,8 @@ def _analyze(args):
 # adds its subcommand here, its code lives in its own module
 COMMANDS = {
     "analyze": ("exact poles, zeros and natural frequencies of a port",
-                _outputs.add_analyze_arguments, _analyze),
+                lambda a: (_outputs.add_analyze_arguments(a), _add_precision_arguments(a)),
+                _analyze),
     "response": _outputs.RESPONSE_COMMAND,
     "reduce": _outputs.REDUCE_COMMAND,
     "modes": _outputs.MODES_COMMAND,

@@ -164,7 +164,8 @@ def test_open_loop_data(beam_locus):
 
 
 def test_other_laws_match_reference(beam):
-    """Position feedback and a delayed rate loop, against the same closed form."""
+    """Position, proportional-plus-rate, lead and a delayed rate loop, against the
+    same closed form."""
     def href(s, k, law):
         lam = _lam(s)
         c, s_, ch, sh = mp.cos(lam), mp.sin(lam), mp.cosh(lam), mp.sinh(lam)
@@ -172,9 +173,15 @@ def test_other_laws_match_reference(beam):
         n = 1 + c * ch
         if law == "position":
             return d + k * n
+        if law == "pd":       # u = -k (y + a s y), a = 0.2
+            return d + k * (1 + 0.2 * s) * n
+        if law == "lead":     # u = -k (s + z)/(s + p) y, z = 0.5, p = 5: the compensator adds a root
+            return (s + 5.0) * d + k * (s + 0.5) * n
         return d + k * s * mp.exp(-0.01 * s) * n
 
     for law, fb in (("position", Feedback("position")),
+                    ("pd", Feedback("pd", rate=0.2)),
+                    ("lead", Feedback("lead", zero=0.5, pole=5.0)),
                     ("delay", Feedback("rate", delay=0.01))):
         res = root_locus(beam, gains=[3.0], radius=30.0, feedback=fb)
         mp.mp.dps = 30
@@ -240,3 +247,33 @@ def test_cli_locus_json(tmp_path, beam_locus):
         assert main(["locus", "specs/hub_beams.yaml", "--gain", "1"]) == 0
         assert main(["locus", "specs/hub_beams.yaml", "--gain", "1", "--feedback", "lead"]) == 2
         assert main(["locus", "specs/hub_beams.yaml", "--gains", "1:2"]) == 2
+
+
+def test_locus_plot_draws_the_computed_branches(beam_locus):
+    """What is drawn is the data computed: every branch line passes through its
+    roots at each gain, and the markers are the open-loop poles and zeros."""
+    pytest.importorskip("matplotlib")
+    from matplotlib.figure import Figure
+    ax = Figure().subplots()
+    beam_locus.plot(ax=ax)
+    lines = ax.get_lines()
+    axis = [l for l in lines if list(l.get_xdata()) == [0.0, 0.0]]  # the Re s = 0 guide
+    drawn = [np.asarray(l.get_xdata(), float) + 1j * np.asarray(l.get_ydata(), float)
+             for l in lines if l.get_linestyle() == "-" and l not in axis]
+    branches = [np.array([np.nan if r is None else r for r in v], dtype=complex)
+                for v in beam_locus.branches().values()]
+    assert len(drawn) == len(branches)
+    for d, b in zip(drawn, branches):
+        np.testing.assert_array_equal(np.isnan(d.real), np.isnan(b.real))
+        np.testing.assert_allclose(d[~np.isnan(d.real)], b[~np.isnan(b.real)], rtol=0, atol=0)
+    # every certified root at every gain is on a drawn branch
+    on_lines = np.concatenate([d[~np.isnan(d.real)] for d in drawn])
+    for point in beam_locus.points:
+        for r in point.roots:
+            assert np.min(np.abs(on_lines - r)) <= 1e-12 * max(abs(r), 1.0)
+    marks = {l.get_label(): np.asarray(l.get_xdata()) + 1j * np.asarray(l.get_ydata())
+             for l in lines if l.get_linestyle() in ("None", "none", "")}
+    np.testing.assert_allclose(np.sort_complex(marks["open-loop poles"]),
+                               np.sort_complex(np.array(beam_locus.open_loop_poles, complex)))
+    np.testing.assert_allclose(np.sort_complex(marks["open-loop zeros"]),
+                               np.sort_complex(np.array(beam_locus.open_loop_zeros, complex)))

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import AnalysisError, PrecisionWarning
+from ..errors import AnalysisError, PrecisionWarning, UsageError
 from ..roots.spectrum import Spectrum
 
 MATCH_RTOL = 1e-9   # free and held roots closer than this are the same frequency
@@ -104,7 +104,8 @@ def _merge(free, held):
     return merged
 
 
-def pole_zero(model, port=None, count=10, participation=None) -> PoleZero:
+def pole_zero(model, port=None, count=10, participation=None, precision="double",
+              dps=40) -> PoleZero:
     """Exact poles and zeros of a colocated port, and the natural frequencies.
 
     Parameters
@@ -118,6 +119,12 @@ def pole_zero(model, port=None, count=10, participation=None) -> PoleZero:
     participation : callable, optional
         ``f(omega) -> float`` giving the port residue at a natural frequency
         (default: from the exact transfer function).
+    precision : {"double", "high"}
+        ``"high"``: every cancellation and every near pole-zero pair is
+        re-decided with the roots computed at ``dps`` digits
+        (:mod:`flexnet.roots.precise`; small dense models only).
+    dps : int
+        Digits of the high-precision path.
 
     Returns
     -------
@@ -130,6 +137,8 @@ def pole_zero(model, port=None, count=10, participation=None) -> PoleZero:
     if is_damped(model):
         # complex poles and zeros: continued from the undamped ones, certified
         return damped_pole_zero(model, port, count)
+    if precision not in ("double", "high"):
+        raise UsageError(f"precision must be 'double' or 'high', got {precision!r}")
     p = model.port(port)
     if not p.colocated:
         raise AnalysisError(f"port '{p.name}' is not colocated: its zeros are not natural "
@@ -147,7 +156,8 @@ def pole_zero(model, port=None, count=10, participation=None) -> PoleZero:
     # last reported entry is not disturbed by a partner just above it
     nat = free.first(count + 1)
     omega_max = max(nat[-1].omega, free.omega_ref) if nat else free.omega_ref
-    while True:
+    high_notes = []
+    for _ in range(12):
         f = free.up_to(omega_max)
         # interlacing: each held root lies between consecutive free roots or on
         # one of them (a cancellation); samples just either side of every free
@@ -155,18 +165,32 @@ def pole_zero(model, port=None, count=10, participation=None) -> PoleZero:
         held.seed([r.omega * (1 + e) for r in f if r.omega > 0 for e in (-1e-10, 1e-10)])
         h = held.up_to(omega_max)
         merged = _merge(f, h)
+        if precision == "high":
+            from ..roots.precise import resolve_merged
+            merged, high_notes = resolve_merged(model, p.name, merged, dps, NEAR_RTOL,
+                                                systems=(free_sys, held_sys))
         poles = [(w, k - kc) for w, k, kc in merged if k > kc]
         zeros = [(w, kc - k) for w, k, kc in merged if kc > k]
         if len(poles) > count and len(zeros) > count and sum(r.multiplicity for r in f) > count:
             break
         omega_max *= 1.5
+    else:
+        # every natural frequency found cancels against a zero: in double
+        # precision the poles cannot be told from the zeros (never loop forever)
+        raise AnalysisError(
+            f"port '{p.name}': fewer than {count + 1} poles and zeros below omega = "
+            f"{omega_max:.6g}: the natural frequencies cancel against zeros within double "
+            "precision; decide with the high-precision path (precision='high', "
+            "--precision high)")
     cut = min(poles[count][0], zeros[count][0])
     notes = []
     for a, b in zip(merged, merged[1:]):
         if b[0] < cut and abs(b[0] - a[0]) <= NEAR_RTOL * b[0] and (a[1] or b[1]) and (a[2] or b[2]):
             notes.append(f"near pole-zero cancellation at omega = {a[0]:.12g} and {b[0]:.12g}: "
                          "separation close to double precision; check with the high-precision path")
-    for n in notes:
+    if precision == "high":
+        notes = high_notes  # decided at dps digits: reported, not warned about
+    for n in notes if precision == "double" else ():
         warnings.warn(n, PrecisionWarning, stacklevel=2)
     # natural frequencies over the band of the reported poles and zeros
     band = max(poles[count - 1][0], zeros[count - 1][0])

@@ -545,10 +545,10 @@ def resolve_merged(model, port, merged, dps=40, near=1e-7, systems=None):
         ref = refine(model, port, centre, dps, window, spacing, systems=systems)
         for e in ref.events:
             out.append((float(e.omega), e.free, e.held))
-        sep = ref.separation()
+        gaps = [abs(b.omega - a.omega) / abs(b.omega) for a, b in zip(ref.events, ref.events[1:])]
         notes.append(f"omega = {centre:.12g} decided at {dps} digits: "
                      + ", ".join(f"{mp.nstr(e.omega, 20)} (free {e.free}, held {e.held})"
                                  for e in ref.events)
-                     + (f"; closest pole-zero separation {mp.nstr(sep, 3)} relative"
-                        if sep is not None else ""))
+                     + (f"; distinct frequencies {mp.nstr(min(gaps), 3)} apart (relative)"
+                        if gaps else ""))
     return out, notes
