@@ -165,26 +165,20 @@ def _line_local(mp, group, i, w2):
         fac = stiff_i / L**3 if b.order == 4 else stiff_i / L
         sg = b.signs
         m = len(idx)
-        full_idx = idx
         kd = mp.matrix(m, m)
         for r in range(m):
             for c in range(m):
-                ir, ic = full_idx[r], full_idx[c]
+                ir, ic = idx[r], idx[c]
                 kd[r, c] = k[r, c] * fac * scale[ir] * scale[ic] * sg[ir] * sg[ic]
         if mode == "numeric":
-            ka = [keep.index(x) for x in keep]
             kaa = mp.matrix([[kd[x, y] for y in keep] for x in keep]) if keep else None
             kab = mp.matrix([[kd[x, y] for y in drop] for x in keep]) if keep else None
             kbb = mp.matrix([[kd[x, y] for y in drop] for x in drop])
-            del ka
             char *= ch * mp.det(kbb)
             if keep:
                 blocks.append(kaa - kab * mp.inverse(kbb) * kab.T)
             continue
-        if mode == "plain":
-            blocks.append(kd)
-        else:
-            blocks.append(kd)
+        blocks.append(kd)
         char *= ch
     t = sum(blk.rows for blk in blocks)
     out = mp.matrix(t, t)

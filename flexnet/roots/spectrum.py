@@ -62,7 +62,11 @@ class Spectrum:
         # the floor also uses the members' own scale: near buckling the static
         # stiffness (and omega_ref with it) collapses, and rigid modes computed
         # at ~1e-8 would otherwise pass for elastic ones
-        self.floor = 1e-6 * max(self.omega_ref, member_scale(system.model))
+        # The lowest member scale, not the median: with stiffness contrasts
+        # (a short stiff stub on a soft beam) the median is ~ the stiff
+        # member's scale and every elastic mode below 1e-6 of it became "rigid".
+        lowest = member_scale(system.model, np.min)
+        self.floor = 1e-6 * (lowest if lowest > 0 else self.omega_ref)
         self._samples = {}
         below = self._sample(-self.floor)
         if below.count > 0:
@@ -185,7 +189,14 @@ class Spectrum:
                 continue
             if jr > jl:
                 omega = x if left <= x <= right else 0.5 * (left + right)
-                self.roots.append(Root(omega, jr - jl, left, right))
+                last = self.roots[-1] if self.roots else None
+                if last is not None and last.omega > 0 and abs(omega - last.omega) <= \
+                        2 * self.rtol * omega:
+                    # a repeated root that rounding split into adjacent brackets (an
+                    # E pair of a symmetric structure): one root, its multiplicity summed
+                    self.roots[-1] = Root(last.omega, last.multiplicity + jr - jl, last.lo, right)
+                else:
+                    self.roots.append(Root(omega, jr - jl, left, right))
                 have += jr - jl
             self._done = right
             stack += rest
@@ -254,9 +265,14 @@ def reference_frequency(system) -> float:
     """A frequency scale: median over DOFs of sqrt(K_ii / M_ii) at s = 0."""
     if system.n == 0:
         return _element_scale(system.model)
-    k0 = system.matrix_w2(0.0)
     h = 1e-30
-    m0 = -np.imag(system.matrix_w2(1j * h)) / h
+    try:
+        k0 = system.matrix_w2(0.0)
+        m0 = -np.imag(system.matrix_w2(1j * h)) / h
+    except (ArithmeticError, np.linalg.LinAlgError):
+        # a member pole at omega = 0 (a member spinning freely about a ball
+        # joint at one end, free at the other): no static stiffness to use
+        return _element_scale(system.model)
     if not system.dense:
         k0, m0 = k0.diagonal(), m0.diagonal()
     else:
@@ -267,7 +283,7 @@ def reference_frequency(system) -> float:
     return float(np.sqrt(np.median(k0[ok] / m0[ok])))
 
 
-def member_scale(model) -> float:
+def member_scale(model, reduce=np.median) -> float:
     """Median over line members of their own frequency scale (0 if none).
 
     ``1 / sqrt(zfac)`` with ``z = omega**2 * zfac`` the kernel argument:
@@ -279,7 +295,7 @@ def member_scale(model) -> float:
         for part in getattr(g, "parts", ()):
             zfac = np.asarray(part[2], float)
             scales += list(1.0 / np.sqrt(zfac[zfac > 0]))
-    return float(np.median(scales)) if scales else 0.0
+    return float(reduce(scales)) if scales else 0.0
 
 
 def _element_scale(model) -> float:
