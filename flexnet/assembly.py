@@ -270,12 +270,21 @@ class System:
         else:
             neg, sign, logabs = _sparse_inertia(k)  # exactly symmetric by construction
         count = neg
-        for g in self.model.groups:
-            count += g.count(w2)
-            sg, la = g.char(w2)
-            sign *= float(np.real(sg))
-            logabs += la
+        count += sum(g.count(w2) for g in self.model.groups)
+        phase, la = self.member_characteristic(w2)
+        sign *= float(np.real(phase))
+        logabs += la
         return Sample(w2, int(count), float(sign), float(logabs))
+
+    def member_characteristic(self, w2):
+        """Product of the members' clamped characteristic functions at ``w2``:
+        ``(phase, logabs)`` (phase complex; for real w2 a sign +-1)."""
+        phase, logabs = 1.0 + 0j, 0.0
+        for g in self.model.groups:
+            sg, la = g.char(w2)
+            phase *= complex(np.prod(sg))
+            logabs += float(la)
+        return phase, logabs
 
     def count(self, omega: float) -> int:
         """Number of natural frequencies strictly below ``omega``."""

@@ -72,7 +72,6 @@ class CharacteristicFunction:
 
     def __init__(self, system):
         self.system = system
-        self.groups = system.model.groups
         self.evaluations = 0
 
     def __call__(self, s):
@@ -82,11 +81,7 @@ class CharacteristicFunction:
         w2 = -s * s
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", sla.LinAlgWarning)
-            phase, logabs = 1.0 + 0j, 0.0
-            for g in self.groups:
-                sg, la = g.char(w2)
-                phase *= complex(np.prod(sg))
-                logabs += float(la)
+            phase, logabs = self.system.member_characteristic(w2)
             if self.system.n:
                 k = self.system.matrix(s)
                 if not isinstance(k, np.ndarray):

@@ -132,7 +132,6 @@ class ClosedLoop:
     def __init__(self, model, port, feedback, fixed=()):
         self.port = model.port(port)
         self.system = model.system()
-        self.groups = model.groups
         self.b = np.asarray(self.system.reduce(self.port.actuator), dtype=complex)
         self.c = np.asarray(self.system.reduce(self.port.sensor), dtype=complex)
         self.feedback = feedback
@@ -156,11 +155,7 @@ class ClosedLoop:
             k = k.toarray()
         if not np.all(np.isfinite(k)):
             return complex("nan"), math.nan, complex("nan")
-        phase, logabs = 1.0 + 0j, 0.0
-        for g in self.groups:
-            sg, la = g.char(w2)
-            phase *= complex(np.prod(sg))
-            logabs += float(la)
+        phase, logabs = self.system.member_characteristic(w2)
         if self.system.n:
             lu, piv = sla.lu_factor(k, check_finite=False)
             d = np.diag(lu)
