@@ -200,7 +200,9 @@ def test_buckled_point_gives_an_error_row_and_the_rest_is_computed(tmp_path, cap
 
 
 # -- interruption and resume ----------------------------------------------------------------
-RESUME_ARGS = ["--param", "P1=0:2:16", "--count", "4"]
+# enough points that the signal always lands mid-sweep, even on an idle fast machine
+RESUME_POINTS = 40
+RESUME_ARGS = ["--param", f"P1=0:2:{RESUME_POINTS}", "--count", "4"]
 
 
 @pytest.fixture(scope="module")
@@ -243,7 +245,7 @@ def test_killed_sweep_resumes_to_the_same_file(sig, executor, uninterrupted, tmp
     assert text.endswith(b"\n")
     partial = read_table(out)[1]
     done = {r[1] for r in partial}
-    assert 4 <= len(done) < 16
+    assert 4 <= len(done) < RESUME_POINTS
     reference = [r for r in read_table_bytes(uninterrupted, tmp_path) if r[1] in done]
     assert sorted(partial, key=lambda r: r[1]) == sorted(reference, key=lambda r: r[1])
     # resume computes only the rest and gives the uninterrupted file exactly
