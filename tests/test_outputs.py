@@ -362,3 +362,23 @@ def test_python_control_round_trip():
     frd = fc.to_frd(frequency_response(model, "hub", om))
     np.testing.assert_allclose(np.squeeze(frd.frdata), ref.hub_beams_tf(1, 1, 1j * om), rtol=1e-10)
     np.testing.assert_allclose(np.squeeze(frd.omega), om)
+
+
+def test_product_model_error_at_half_the_nth_pole_is_the_dropped_tail():
+    """Below p_N/2 the truncated product is off by exactly the dropped factor
+    prod_{i>N} (1 - w^2/z_i^2)/(1 - w^2/p_i^2), computed here from 150 independent
+    reference roots: it decays only like 1/N (the gaps p_i - z_i tend to a constant)."""
+    from reference import paper_models as ref
+    from flexnet.analysis.reduced import reduce
+    hub = flexnet.load(SPECS / "hub_beams.yaml")
+    p = np.array(ref.hub_beams_poles(1.0, 1.0, 150))
+    z = np.array(ref.hub_beams_zeros(150))
+    tails = []
+    for N in (2, 6):
+        w = p[N - 1] / 2
+        tail = np.prod((1 - w**2 / z[N:] ** 2) / (1 - w**2 / p[N:] ** 2))
+        rm = reduce(hub, "hub", modes=N, method="product")
+        exact = flexnet.TransferFunction(hub, "hub")(1j * w)
+        assert abs(rm(1j * w) / exact - 1 / tail) < 1e-3 * abs(1 - tail)
+        tails.append(abs(1 - tail))
+    assert 5e-3 < tails[1] < tails[0] < 1e-2
