@@ -225,8 +225,12 @@ def test_killed_sweep_resumes_to_the_same_file(sig, executor, uninterrupted, tmp
     out = tmp_path / "k.csv"
     cmd = CLI + ["sweep", str(HUB), *RESUME_ARGS, "--out", str(out), "--quiet",
                  "--executor", executor, "--workers", "2"]
+    # a background job of a non-interactive shell (as CI may be) inherits SIGINT
+    # ignored, and Python then never raises KeyboardInterrupt: give the child the
+    # default disposition, as a terminal would
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            start_new_session=True)
+                            start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         deadline = time.monotonic() + 30
         while _points_in(out) < 4 and time.monotonic() < deadline:

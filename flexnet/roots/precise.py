@@ -311,7 +311,7 @@ def _fit_roots(mp, F, centre, half, npts, work, count):
         sums = [mp.mpf(0)] * (count + 1)
         for j in range(n_circle):
             t = mp.expjpi(2 * mp.mpf(j) / n_circle)
-            ratio = t * mp.polyval(dc[::-1], t) / mp.polyval(c[::-1], t)
+            ratio = t * _horner(dc, t) / _horner(c, t)
             tp = mp.mpf(1)
             for i in range(count + 1):
                 sums[i] += ratio * tp
@@ -325,7 +325,7 @@ def _fit_roots(mp, F, centre, half, npts, work, count):
         for j in range(1, count + 1):
             e.append(sum((-1) ** (i - 1) * e[j - i] * sums[i] for i in range(1, j + 1)) / j)
         poly = [(-1) ** j * e[j] for j in range(count + 1)]
-        roots = mp.polyroots(poly, maxsteps=200, extraprec=prec) if count > 1 else [-poly[1]]
+        roots = _polyroots(poly, prec) if count > 1 else [-poly[1]]
         roots = [mp.re(r) for r in (roots if isinstance(roots, list) else [roots])]
         return sorted(centre + half * r for r in roots), count
 
@@ -546,3 +546,20 @@ def resolve_merged(model, port, merged, dps=40, near=1e-7, systems=None):
                      + (f"; distinct frequencies {mp.nstr(min(gaps), 3)} apart (relative)"
                         if gaps else ""))
     return out, notes
+
+
+def _horner(ascending, t):
+    """Polynomial with coefficients in ascending order at t (own Horner: mpmath
+    1.4 deprecates polyval's descending order, 1.3 has no other)."""
+    out = _mp().mpf(0)
+    for c in reversed(ascending):
+        out = out * t + c
+    return out
+
+
+def _polyroots(descending, prec):
+    """mp.polyroots of descending coefficients, without mpmath 1.4's order warning."""
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        return _mp().polyroots(descending, maxsteps=200, extraprec=prec)
