@@ -26,11 +26,11 @@ component positive.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from ..elements.line import BEHAVIOURS, KERNELS, LineElement
+from ..elements.line import BEHAVIOURS, LineElement
 from ..errors import AnalysisError, UsageError
 from ..roots.spectrum import Spectrum
 

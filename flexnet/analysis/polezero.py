@@ -14,7 +14,6 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass, field
 
-import numpy as np
 
 from ..errors import AnalysisError, PrecisionWarning, UsageError
 from ..roots.spectrum import Spectrum

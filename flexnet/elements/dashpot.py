@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Element, Field, LumpedGroup, ROTATIONS, TRANSLATIONS
-from .lumped import check_direction, directional
+from .base import Element, LumpedGroup, ROTATIONS, TRANSLATIONS
+from .lumped import check_direction, directional, directional_fields
 
 
 class DashpotGroup(LumpedGroup):
@@ -60,13 +60,7 @@ class Dashpot(Element):
     doc = "translational viscous damper to ground (one node) or between two nodes"
     offset = 0
     names = TRANSLATIONS
-    fields = (
-        Field("nodes", "one node (to ground) or two", kind="nodes"),
-        Field("damping", "damping coefficient c (force per velocity)", check="positive"),
-        Field("dof", "direction as a DOF name: ux, uy or uz", kind="dof", required=False,
-              check="translation"),
-        Field("direction", "direction vector (instead of dof)", kind="vector", required=False),
-    )
+    fields = directional_fields("damping", "damping coefficient c (force per velocity)")
 
     @classmethod
     def check_fields(cls, values):
@@ -93,10 +87,5 @@ class RotationalDashpot(Dashpot):
     doc = "rotational viscous damper to ground (one node) or between two nodes"
     offset = 3
     names = ROTATIONS
-    fields = (
-        Field("nodes", "one node (to ground) or two", kind="nodes"),
-        Field("damping", "damping coefficient c (moment per angular velocity)", check="positive"),
-        Field("dof", "axis as a DOF name: rx, ry or rz", kind="dof", required=False,
-              check="rotation"),
-        Field("direction", "axis vector (instead of dof)", kind="vector", required=False),
-    )
+    fields = directional_fields("damping", "damping coefficient c (moment per angular velocity)",
+                                rotation=True)

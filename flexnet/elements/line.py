@@ -14,7 +14,6 @@ along the member from ``nodes[0]`` (start) to ``nodes[1]`` (end).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -68,35 +67,23 @@ BEHAVIOURS = {
 }
 
 
-def _rod_kernel(z, p):
+def _rod_stiffness(z):
     d, o = rod.rod_stiffness(z)
-    k = np.stack([np.stack([d, o], -1), np.stack([o, d], -1)], -2)
-    return k
+    return np.stack([np.stack([d, o], -1), np.stack([o, d], -1)], -2)
 
 
-def _bending_kernel(z, p):
-    if p is None or not np.any(p):
-        return bending.bending_stiffness(z)
-    return axial_load.beam_column_stiffness(z, p)
+def kernel_functions(kernel, p):
+    """``(stiffness, char, count)`` of a behaviour's kernel, each a function of z.
 
-
-def _char(kernel, z, p):
+    Bending uses the beam-column kernel only under an axial load ``p``.
+    """
     if kernel == "rod":
-        return rod.rod_char(z)
+        return _rod_stiffness, rod.rod_char, rod.rod_count
     if p is None or not np.any(p):
-        return bending.bending_char(z)
-    return axial_load.beam_column_char(z, p)
-
-
-def _count(kernel, z, p):
-    if kernel == "rod":
-        return rod.rod_count(z)
-    if p is None or not np.any(p):
-        return bending.bending_count(z)
-    return axial_load.beam_column_count(z, p)
-
-
-KERNELS: dict[str, Callable] = {"rod": _rod_kernel, "bending": _bending_kernel}
+        return bending.bending_stiffness, bending.bending_char, bending.bending_count
+    return (lambda z: axial_load.beam_column_stiffness(z, p),
+            lambda z: axial_load.beam_column_char(z, p),
+            lambda z: axial_load.beam_column_count(z, p))
 
 
 class LineElement(Element):
@@ -268,7 +255,7 @@ class LineGroup(Group):
         if mode == "free_rod_end":
             k = cantilever.rod_free_end_stiffness(np.broadcast_to(z, zfac.shape))
             return self._scale(part, k[:, None, None], keep), None
-        k = self._scale(part, KERNELS[b.kernel](z, p), list(range(len(b.dofs))))
+        k = self._scale(part, kernel_functions(b.kernel, p)[0](z), list(range(len(b.dofs))))
         kaa = k[:, keep][:, :, keep]
         if mode != "numeric":
             return kaa, None
@@ -308,7 +295,7 @@ class LineGroup(Group):
             if mode == "free_rod_end":
                 total += int(np.sum(cantilever.rod_free_end_count(z)))
                 continue
-            total += int(np.sum(_count(b.kernel, z, p)))
+            total += int(np.sum(kernel_functions(b.kernel, p)[2](z)))
             if mode == "free_rod":
                 # free-free rod: its frequencies n*pi coincide with the clamped
                 # ones, plus the rigid mode at 0 (below any omega > 0)
@@ -330,7 +317,7 @@ class LineGroup(Group):
             elif mode == "free_rod_end":
                 sg, la = cantilever.rod_free_end_char(np.broadcast_to(z, zfac.shape))
             else:
-                sg, la = _char(b.kernel, z, p)
+                sg, la = kernel_functions(b.kernel, p)[1](z)
             sign = sign * np.prod(sg)
             logabs += float(np.sum(la))
             if b.kernel == "bending" and np.isrealobj(z) and np.all(z > 0):

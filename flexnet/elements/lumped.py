@@ -25,6 +25,22 @@ def directional(element, coefficient):
     return k if len(element.nodes) == 1 else np.block([[k, -k], [-k, k]])
 
 
+def directional_fields(coefficient, doc, rotation=False):
+    """Fields of a directional item: nodes, its coefficient, and dof or direction."""
+    if rotation:
+        dof = Field("dof", "axis as a DOF name: rx, ry or rz", kind="dof", required=False,
+                    check="rotation")
+        direction = Field("direction", "axis vector (instead of dof)", kind="vector",
+                          required=False)
+    else:
+        dof = Field("dof", "direction as a DOF name: ux, uy or uz", kind="dof", required=False,
+                    check="translation")
+        direction = Field("direction", "direction vector (instead of dof)", kind="vector",
+                          required=False)
+    return (Field("nodes", "one node (to ground) or two", kind="nodes"),
+            Field(coefficient, doc, check="positive"), dof, direction)
+
+
 def check_direction(values):
     """Exactly one of ``dof`` and ``direction``."""
     if ("dof" in values) == ("direction" in values):
@@ -90,13 +106,7 @@ class _Spring(_Lumped):
 class Spring(_Spring):
     kind = "spring"
     doc = "translational spring to ground (one node) or between two nodes"
-    fields = (
-        Field("nodes", "one node (to ground) or two", kind="nodes"),
-        Field("stiffness", "stiffness (force per displacement)", check="positive"),
-        Field("dof", "direction as a DOF name: ux, uy or uz", kind="dof", required=False,
-              check="translation"),
-        Field("direction", "direction vector (instead of dof)", kind="vector", required=False),
-    )
+    fields = directional_fields("stiffness", "stiffness (force per displacement)")
 
 
 class RotationalSpring(_Spring):
@@ -104,10 +114,4 @@ class RotationalSpring(_Spring):
     doc = "rotational spring to ground (one node) or between two nodes"
     offset = 3
     names = ROTATIONS
-    fields = (
-        Field("nodes", "one node (to ground) or two", kind="nodes"),
-        Field("stiffness", "stiffness (moment per radian)", check="positive"),
-        Field("dof", "axis as a DOF name: rx, ry or rz", kind="dof", required=False,
-              check="rotation"),
-        Field("direction", "axis vector (instead of dof)", kind="vector", required=False),
-    )
+    fields = directional_fields("stiffness", "stiffness (moment per radian)", rotation=True)

@@ -11,7 +11,6 @@ count, so a trial point that falls between two roots of a cluster splits it.
 """
 from __future__ import annotations
 
-import bisect
 from dataclasses import dataclass
 
 import numpy as np
@@ -265,10 +264,9 @@ def reference_frequency(system) -> float:
     """A frequency scale: median over DOFs of sqrt(K_ii / M_ii) at s = 0."""
     if system.n == 0:
         return _element_scale(system.model)
-    h = 1e-30
     try:
         k0 = system.matrix_w2(0.0)
-        m0 = -np.imag(system.matrix_w2(1j * h)) / h
+        m0 = -system.derivative_w2(0.0)  # the static mass matrix
     except (ArithmeticError, np.linalg.LinAlgError):
         # a member pole at omega = 0 (a member spinning freely about a ball
         # joint at one end, free at the other): no static stiffness to use

@@ -17,7 +17,6 @@ import numpy as np
 
 from ..elements import REGISTRY
 from ..elements.base import DOF_NAMES, ROTATIONS, TRANSLATIONS
-from ..errors import SpecError
 from .expressions import Expression, did_you_mean, is_number_literal
 from .parameters import ParameterTable
 from .yaml_loader import Pos, YList, YMap
