@@ -27,12 +27,12 @@ def run(name, port, count):
     return time.perf_counter() - t0, res
 
 
-def bisection_only(self, a, b, ja, jb):
+def bisection_only(self, sample, a, b, ja, jb):
     """Peer method: refine by bisection on the count alone."""
     lo, hi = a, b
     while hi - lo > 2.5 * self.rtol * hi:
         c = 0.5 * (lo + hi)
-        jc = self.count(c)
+        jc = sample.count(c)
         if ja < jc < jb:
             raise spectrum._Split(c)
         lo, hi = (c, hi) if jc <= ja else (lo, c)

@@ -17,6 +17,10 @@ import scipy.sparse.csgraph as csgraph
 import scipy.sparse.linalg as spla
 
 DENSE_LIMIT = 400  # reduced DOFs up to which the dense path is used
+# Within this relative distance of a member's own frequency (a pole of K),
+# evaluations go to a variant with the member split (System.split_near)
+POLE_MARGIN = 1e-3
+SPLIT_FRACTIONS = (0.5, 0.381966011250105, 0.4142135623730950)
 
 
 @dataclass(frozen=True)
@@ -133,10 +137,13 @@ class System:
         Map from independent DOFs to the model's full DOFs.
     labels : list of (node, dof)
         The DOF each independent coordinate belongs to.
+    constrain : str, optional
+        Name of the port whose sensor coordinate is held (the zeros' system).
     """
 
-    def __init__(self, model, T, labels, dense=None):
+    def __init__(self, model, T, labels, dense=None, constrain=None):
         self.model = model
+        self.constrain = constrain
         self.labels = labels
         self.n = T.shape[1]
         self.dense = self.n <= DENSE_LIMIT if dense is None else dense
@@ -150,11 +157,13 @@ class System:
         self.T = T
         self.Td = T.toarray() if self.dense else None
         self._scatter = _Scatter(model, T) if self.n else None
-        self.factorizations = 0
+        self._factorizations = 0
         # damped: a complex modulus or dashpots (then K(s) is not real on the
         # imaginary axis and there is no Wittrick-Williams count)
         self.damped = any(getattr(g, "damped", False) for g in model.groups)
         self._damping = None
+        self._pole_members = None
+        self._splits = {}  # split variants (split_near), by (members, fraction)
 
     @property
     def finite(self) -> bool:
@@ -260,7 +269,7 @@ class System:
         k = self.matrix_w2(w2)
         if np.iscomplexobj(k):
             k = k.real
-        self.factorizations += 1
+        self._factorizations += 1
         data = k if self.dense else k.data
         if not np.all(np.isfinite(data)):
             raise ArithmeticError("K is not finite here (a member pole)")
@@ -286,6 +295,76 @@ class System:
             logabs += float(la)
         return phase, logabs
 
+    @property
+    def factorizations(self) -> int:
+        """Factorizations of K so far, those of split variants included."""
+        return self._factorizations + sum(v.factorizations for v in self._splits.values() if v)
+
+    def split_near(self, lo, hi):
+        """The same structure as a system whose members with an own frequency
+        near ``[lo, hi]`` (within POLE_MARGIN) are cut in two (Model.split),
+        at a fraction that leaves no piece with an own frequency there; None
+        if no member has one.
+
+        Next to a pole of K the factorization loses ~ eps / distance (the
+        determinant, the inertia, solves); on the variant the same structure
+        frequency is an ordinary zero of an analytic matrix.
+        """
+        lo, hi = lo * (1 - POLE_MARGIN), hi * (1 + POLE_MARGIN)
+        names = frozenset(self.members_with_poles(lo, hi))
+        if not names:
+            return None
+        for fraction in SPLIT_FRACTIONS:
+            key = (names, fraction)
+            if key not in self._splits:
+                model = self.model.split(names, fraction)
+                port = model.ports[self.constrain] if self.constrain else None
+                self._splits[key] = model.system(constrain=port)
+            variant = self._splits[key]
+            if not variant.members_with_poles(lo, hi):
+                return variant
+        return None
+
+    @property
+    def _in_k(self):
+        """(group, mask) of the line members that reach a reduced DOF: only
+        their own frequencies are poles of K (a member held at all its DOFs
+        is counted and characterised in closed form alone)."""
+        if self._pole_members is None:
+            reached = np.diff(sp.csr_matrix(self.T).indptr) > 0
+            self._pole_members = [(g, reached[np.asarray(g.dofs)].any(axis=1))
+                                  for g in self.model.groups if hasattr(g, "member_counts")]
+        return self._pole_members
+
+    def _member_counts(self, omega):
+        counts = [g.member_counts(omega * omega)[m] for g, m in self._in_k]
+        return np.concatenate(counts) if counts else np.zeros(0, int)
+
+    def members_with_poles(self, lo, hi):
+        """Names of the line members with an own (clamped, as condensed)
+        natural frequency in ``(lo, hi]`` (omegas) that is a pole of K."""
+        names = [e.name for g, m in self._in_k for e, keep in zip(g.elements, m) if keep]
+        moved = self._member_counts(hi) != self._member_counts(lo)
+        return [n for n, m in zip(names, moved) if m]
+
+    def member_poles(self, lo, hi, rtol):
+        """The members' own natural frequencies in ``(lo, hi]``, each to within
+        ``rtol`` relative (bisection on the members' closed-form counts: no
+        factorization)."""
+        out = []
+        stack = [(lo, hi, self._member_counts(lo), self._member_counts(hi))]
+        while stack:
+            a, b, ca, cb = stack.pop()
+            if np.array_equal(ca, cb):
+                continue
+            if b - a <= rtol * b:
+                out.append(0.5 * (a + b))
+                continue
+            c = 0.5 * (a + b)
+            cc = self._member_counts(c)
+            stack += [(a, c, ca, cc), (c, b, cc, cb)]
+        return sorted(out)
+
     def count(self, omega: float) -> int:
         """Number of natural frequencies strictly below ``omega``."""
         return self.sample(omega * omega).count
@@ -296,6 +375,33 @@ class System:
         if self.dense:
             return np.linalg.solve(k, rhs)
         return spla.spsolve(sp.csc_matrix(k), rhs)
+
+    def null_basis(self, omega, m):
+        """(Q, M): an orthonormal basis Q (n, m) of the null space of K at a
+        natural frequency ``omega`` of multiplicity ``m``, and the modal mass
+        matrix ``M = -Q^T dK/d(omega^2) Q`` (exact by complex step).
+
+        Dense: the m eigenvectors of K of smallest |eigenvalue|.  Sparse: two
+        steps of block inverse iteration on an LU of K (nearly singular, which
+        is what amplifies the null directions) and a Rayleigh-Ritz step.
+        """
+        w2 = omega * omega
+        k = self.matrix_w2(w2)
+        if self.dense:
+            k = np.real(k)
+            vals, vecs = np.linalg.eigh(0.5 * (k + k.T))
+            Q = vecs[:, np.argsort(np.abs(vals))[:m]]
+        else:
+            k = sp.csc_matrix(k.real)
+            lu = spla.splu(k)
+            X = np.random.default_rng(0).standard_normal((self.n, m + 2))
+            for _ in range(2):
+                X, _ = np.linalg.qr(lu.solve(X))
+            vals, vecs = np.linalg.eigh(X.T @ (k @ X))
+            Q = X @ vecs[:, np.argsort(np.abs(vals))[:m]]
+        d = self.derivative_w2(w2)
+        M = -Q.T @ (d @ Q)
+        return Q, 0.5 * (M + M.T)
 
     def reduce(self, full_vector):
         """Full-DOF load or sensor vector -> reduced coordinates (T^T v)."""

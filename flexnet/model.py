@@ -8,7 +8,8 @@ one mechanism: a sparse map ``T`` from independent to full DOFs,
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+import copy
+from dataclasses import dataclass, replace
 
 import networkx as nx
 import numpy as np
@@ -112,6 +113,9 @@ class Model:
     spec : flexnet.spec.ResolvedSpec
         Nodes, elements, supports and ports with all values evaluated.
     """
+
+    damping_level = 1.0  # loss factors and dashpots as specified (see at_damping)
+    split_fraction = None  # where split members are cut (see split)
 
     def __init__(self, spec):
         self.spec = spec
@@ -370,6 +374,48 @@ class Model:
             from .errors import UsageError
             raise UsageError(f"unknown port '{name}'; the spec defines: {', '.join(self.ports)}") from None
 
+    # -- variants ----------------------------------------------------------
+    def split(self, members, fraction=0.5) -> "Model":
+        """The same structure with each named line member cut in two at
+        ``fraction`` of its length (a new node ``<name>#mid`` between the pieces).
+
+        The natural frequencies are unchanged, but the pieces' own clamped
+        frequencies are elsewhere: where a structure frequency sits on (or
+        within rounding of) a member's clamped frequency, K(omega) has a pole
+        and a zero in one place and its factorization loses half the digits;
+        on the split model the same frequency is an ordinary zero.
+        """
+        members = set(members)
+        nodes, node_pos, elements = dict(self.spec.nodes), dict(self.spec.node_pos), []
+        for e in self.spec.elements:
+            if e.name not in members:
+                elements.append(e)
+                continue
+            a, b = e.values["nodes"]
+            mid = f"{e.name}#mid"
+            nodes[mid] = (1.0 - fraction) * np.asarray(nodes[a], float) + \
+                fraction * np.asarray(nodes[b], float)
+            node_pos[mid] = e.pos
+            release = e.values.get("release") or {}
+            for name, ends, end in ((f"{e.name}#a", (a, mid), "start"),
+                                    (f"{e.name}#b", (mid, b), "end")):
+                values = dict(e.values, nodes=ends)
+                values.pop("release", None)
+                if end in release:
+                    values["release"] = {end: release[end]}
+                elements.append(replace(e, name=name, values=values))
+        out = Model(replace(self.spec, nodes=nodes, node_pos=node_pos, elements=tuple(elements)))
+        out.split_fraction = fraction
+        return out if self.damping_level == 1.0 else out.at_damping(self.damping_level)
+
+    def at_damping(self, level) -> "Model":
+        """A copy with every loss factor and dashpot scaled by ``level``
+        (0: the undamped structure); it shares everything but its groups."""
+        out = copy.copy(self)
+        out.groups = [g.at_damping(level) if hasattr(g, "at_damping") else g for g in self.groups]
+        out.damping_level = level
+        return out
+
     # -- systems -----------------------------------------------------------
     def system(self, constrain=None):
         """The dynamic-stiffness system, free or with ``constrain`` (a Port) held.
@@ -382,4 +428,4 @@ class Model:
             return System(self, self.T, self.labels)
         row = self.T.T @ constrain.sensor
         T, labels = _eliminate(self.T, self.labels, [row])
-        return System(self, T, labels)
+        return System(self, T, labels, constrain=constrain.name)

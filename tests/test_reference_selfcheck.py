@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 from scipy.linalg import eigh
+from scipy.optimize import brentq
 
 try:
     from reference import classical as C
@@ -149,6 +150,19 @@ def test_classical_table_values():
     # asymptotics
     assert abs(C.cantilever(20)[-1] - 19.5 * PI) < 1e-12
     assert abs(C.free_free(20)[-1] - 20.5 * PI) < 1e-12
+
+
+def test_tip_mass_against_the_classical_cantilever_formula():
+    for M in (0.1, 1.0, 10.0):
+        f = lambda l: 1 + np.cos(l) * np.cosh(l) + M * l * (np.cos(l) * np.sinh(l)
+                                                             - np.sin(l) * np.cosh(l))
+        expected = [brentq(f, a, b, xtol=1e-15) for a, b in zip(
+            np.arange(0.3, 12, 0.01)[:-1], np.arange(0.31, 12, 0.01)) if f(a) * f(b) < 0][:3]
+        assert np.allclose(C.tip_mass(M, 3, clamped=True), expected, rtol=1e-12)
+    assert abs(C.tip_mass(1.0, 1, clamped=True)[0] - 1.2479174) < 1e-7  # Blevins' table
+    # a vanishing mass leaves the free-free beam, a heavy one lowers every frequency
+    assert np.allclose(C.tip_mass(1e-12, 4), C.free_free(4), rtol=1e-10)
+    assert all(np.array(C.tip_mass(0.5, 4)) < C.free_free(4))
 
 
 def test_string_with_mass():

@@ -26,7 +26,6 @@ Wittrick-Williams count, so they are found from the undamped ones:
 """
 from __future__ import annotations
 
-import copy
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -56,9 +55,7 @@ def at_damping(model, level):
     ``level = 1`` the model as specified.  The copy shares everything but its
     element groups.
     """
-    out = copy.copy(model)
-    out.groups = [g.at_damping(level) if hasattr(g, "at_damping") else g for g in model.groups]
-    return out
+    return model.at_damping(level)
 
 
 class CharacteristicFunction:

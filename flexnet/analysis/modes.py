@@ -12,10 +12,12 @@ rotation, zero shear y''' + p y' = 0 at a free end, u' = 0 for a rod), so
 the member's end forces vanish where it is condensed; this stays well posed
 at the member's clamped-clamped frequencies (a free-free beam's).
 
-Limitation: a mode at a member's own clamped-clamped frequency (e.g. the
-symmetric string modes of the rigid membrane frame) can live inside members
-whose ends are at rest; its shape is then not recovered and the mode is
-marked ``resolved = False``.
+At (or next to) a member's own clamped frequency K has a pole, and the mode
+may even live inside members whose ends are at rest (the symmetric string
+modes of the rigid membrane frame); such modes are taken from the variant
+with those members split (System.split_near), where they are ordinary null
+vectors, and the pieces' shapes joined back.  ``resolved = False`` marks the
+rare mode where no split leaves the pieces free of own frequencies there.
 
 Normalisation: unit modal mass, ``phi^T M phi = 1`` with the modal mass
 taken exactly as ``-phi^T dK/d(omega^2) phi`` (the kinetic energy of the
@@ -26,9 +28,10 @@ component positive.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
+import scipy.sparse.linalg as spla
 
 from ..elements.line import BEHAVIOURS, LineElement
 from ..errors import AnalysisError, UsageError
@@ -219,25 +222,21 @@ class ModeShapes:
 
 
 # -- computation -------------------------------------------------------------
-def _dense(k):
-    return np.asarray(k.todense() if hasattr(k, "todense") else k)
-
-
-def _null_space(system, omega, m):
-    k = _dense(system.matrix_w2(omega * omega)).real
-    if not np.all(np.isfinite(k)):
-        k = _dense(system.matrix_w2((omega * (1 + 1e-12)) ** 2)).real
-    _, sv, vt = np.linalg.svd(0.5 * (k + k.T))
-    return vt[-m:].T.copy()
-
-
-def _mass_matrix(system, omega, Q, scale):
-    """-Q^T dK/d(omega^2) Q by a complex step (the kernels are analytic in omega^2):
-    no subtraction, so exact to rounding even close to a member pole."""
-    h = 1e-30 * max(omega * omega, scale * scale)
-    dk = _dense(system.matrix_w2(omega * omega + 1j * h)).imag / h
-    M = -Q.T @ dk @ Q
-    return 0.5 * (M + M.T)
+def _merge_pieces(members):
+    """Shapes of split pieces (``<name>#a``, ``<name>#b``, Model.split) joined
+    back into their member's."""
+    out, first = [], {}
+    for m in members:
+        name, sep, piece = m.element.rpartition("#")
+        if not sep or piece not in ("a", "b"):
+            out.append(m)
+        elif piece == "a":
+            first[name] = m
+        else:
+            a = first.pop(name)
+            out.append(MemberShape(name, m.kind, np.vstack([a.points, m.points]),
+                                   np.vstack([a.displacement, m.displacement])))
+    return out
 
 
 def _shape(model, system, omega, index, mult, q, points):
@@ -252,15 +251,20 @@ def _shape(model, system, omega, index, mult, q, points):
             if name in model.active:
                 t[k] = u[i + model.active.index(name)]
         nodes[n] = t
-    xi = np.linspace(0.0, 1.0, points)
+    xi_member = np.linspace(0.0, 1.0, points)
+    f = model.split_fraction
     members = []
     w2 = omega * omega
     for el in model.elements:
         if not isinstance(el, LineElement):
             continue
+        # the pieces of a split member share its points (joined in _merge_pieces)
+        piece = el.name[-2:] if f is not None else ""
+        xi = xi_member[xi_member <= f] / f if piece == "#a" else \
+            (xi_member[xi_member > f] - f) / (1 - f) if piece == "#b" else xi_member
         ue = np.concatenate([u[model.geometry.dofs(n)] for n in el.nodes])
         d12 = el.lam @ ue
-        local = np.zeros((points, 3))
+        local = np.zeros((len(xi), 3))
         done = set()
         for name in el.active_behaviours:
             if name not in _COMPONENT:
@@ -289,7 +293,8 @@ def _shape(model, system, omega, index, mult, q, points):
                 pts = np.array([np.pad(model.coords[c], (0, 3 - len(model.coords[c]))),
                                 np.pad(model.coords[n], (0, 3 - len(model.coords[n])))])
                 members.append(MemberShape(f"{el.name}>{n}", el.kind, pts, np.array([nodes[c], nodes[n]])))
-    return ModeShape(float(omega), index, mult, q, u, tuple(members), nodes)
+    return ModeShape(float(omega), index, mult, q, u, tuple(_merge_pieces(members)),
+                     {n: v for n, v in nodes.items() if not n.endswith("#mid")})
 
 
 def mode_shapes(model, count=6, points=41, **kwargs) -> ModeShapes:
@@ -323,13 +328,16 @@ def mode_shapes(model, count=6, points=41, **kwargs) -> ModeShapes:
             break
     out = []
     for r in roots:
-        # a mode at a member's own clamped frequency may live inside that member
-        # with its ends at rest: end displacements do not determine it (limitation)
-        at_member_pole = r.omega > 0 and (
-            sum(int(g.count((r.omega * (1 - 1e-9)) ** 2)) for g in model.groups)
-            != sum(int(g.count((r.omega * (1 + 1e-9)) ** 2)) for g in model.groups))
-        Q = _null_space(system, r.omega, r.multiplicity)
-        M = _mass_matrix(system, r.omega, Q, spectrum.omega_ref)
+        # next to a member's own frequency K has a pole; the mode may even live
+        # inside the member with its ends at rest: take it from the variant
+        # with that member split, where it is an ordinary null vector of K
+        sub = system.split_near(r.omega, r.omega) if r.omega > 0 else None
+        # no split found (every piece had a frequency there too): a mode living
+        # inside a member would not be determined by the members' ends
+        unresolved = sub is None and r.omega > 0 and bool(
+            system.members_with_poles(r.omega * (1 - 1e-9), r.omega * (1 + 1e-9)))
+        sub = sub or system
+        Q, M = sub.null_basis(r.omega, r.multiplicity)
         try:
             L = np.linalg.cholesky(M)
         except np.linalg.LinAlgError:
@@ -339,7 +347,7 @@ def mode_shapes(model, count=6, points=41, **kwargs) -> ModeShapes:
             if len(out) >= count:
                 break
             q = Q[:, i]
-            shape = _shape(model, system, r.omega, i, r.multiplicity, q, points)
+            shape = _shape(sub.model, sub, r.omega, i, r.multiplicity, q, points)
             disp = np.concatenate([m.displacement.ravel() for m in shape.members]
                                   + [v for v in shape.nodes.values()])
             # the largest displacement positive; of (nearly) equal largest ones, as
@@ -347,9 +355,12 @@ def mode_shapes(model, count=6, points=41, **kwargs) -> ModeShapes:
             # not pick the sign
             big = np.abs(disp)
             if disp.size and disp[np.argmax(big >= (1 - 1e-6) * big.max())] < 0:
-                shape = _shape(model, system, r.omega, i, r.multiplicity, -q, points)
-            if at_member_pole:
-                shape = ModeShape(*[getattr(shape, f) for f in (
-                    "omega", "index", "multiplicity", "q", "u", "members", "nodes")], resolved=False)
-            out.append(shape)
+                q = -q
+                shape = _shape(sub.model, sub, r.omega, i, r.multiplicity, q, points)
+            if sub is not system:
+                # back to the structure's own coordinates (its nodes come first)
+                u = shape.u[:model.n_full]
+                q = spla.lsqr(system.T, u, atol=1e-15, btol=1e-15)[0] if system.n else q[:0]
+                shape = replace(shape, q=q, u=u)
+            out.append(replace(shape, resolved=not unresolved))
     return ModeShapes(tuple(out), model.spec.name or "")

@@ -149,7 +149,7 @@ def pole_zero(model, port=None, count=10, participation=None, precision="double"
     # only stiffens it
     held = Spectrum(held_sys, omega_ref=free.omega_ref, check_buckling=False)
     tf = TransferFunction(model, p.name, system=free_sys)
-    residue = participation or tf.residue
+    residue = (lambda w, k: participation(w)) if participation else tf.residue
 
     # extend until count + 1 poles and zeros lie below the cut, so that the
     # last reported entry is not disturbed by a partner just above it
@@ -198,7 +198,7 @@ def pole_zero(model, port=None, count=10, participation=None, precision="double"
         if k and w <= band:
             # k <= k': every mode here is invisible to the port, so its residue is
             # exactly zero (the computed one is rounding)
-            part = 0.0 if k <= kc else float(residue(w))
+            part = 0.0 if k <= kc else float(residue(w, k))
             natural.append(Mode(w, k, part, min(k, kc)))
         if k and kc and w < cut:
             cancelled.append(Mode(w, min(k, kc)))

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..assembly import POLE_MARGIN
+
 
 class TransferFunction:
     """Exact, transcendental G(s) of a port, callable at any complex ``s``.
@@ -24,6 +26,7 @@ class TransferFunction:
         self.system = system or model.system()
         self.b = self.system.reduce(self.port.actuator)
         self.c = self.system.reduce(self.port.sensor)
+        self._variants = {}
 
     def __call__(self, s):
         s_arr = np.asarray(s, dtype=complex)
@@ -33,6 +36,13 @@ class TransferFunction:
     def _one(self, s):
         if self.system.n == 0:
             return 0.0
+        w = abs(s)
+        if w > 0 and abs(s.real) <= POLE_MARGIN * w:
+            # next to a member's own frequency K^-1 b loses ~ eps / distance:
+            # evaluate on the variant with that member split
+            variant = self.system.split_near(w, w)
+            if variant is not None:
+                return self._variant(variant)._one(s)
         x = self.system.solve(s, self.b)
         return complex(self.c @ x)
 
@@ -40,22 +50,34 @@ class TransferFunction:
         """G on the imaginary axis, s = i omega (real for undamped models)."""
         return self(1j * np.asarray(omega, float))
 
-    def residue(self, omega: float, rel: float = 1e-6) -> float:
+    def residue(self, omega: float, multiplicity: int = 1) -> float:
         """Port participation of the modes at ``omega``.
 
-        The residue of G in s^2: ``p = lim (omega^2 - w^2) G(i w)`` as
-        w -> omega (for omega = 0: ``lim -w^2 G``), i.e. the sum over the
-        modes at omega of (c.phi)(b.phi) / (modal mass).  Estimated from two
-        evaluations symmetric in w^2, which cancels the regular part to first
-        order.
+        The residue of G in s^2, ``p = lim (omega^2 - w^2) G(i w)`` as
+        w -> omega, i.e. the sum over the modes at omega of (c.phi)(b.phi) /
+        (modal mass): from the null space Q of K(omega) and the modal mass
+        M = -Q^T K' Q, ``p = (c Q) M^-1 (Q^T b)`` (on the split variant next
+        to a member's own frequency).  At omega = 0 (rigid modes, where K(0)
+        may have no null space to speak of through constraint elimination)
+        ``lim -w^2 G`` by Richardson extrapolation in w^2.
         """
         if omega == 0.0:
             w = np.array([1e-4, 2e-4]) * self._scale()
             vals = -(w**2) * self.at_omega(w).real
             return float((4 * vals[0] - vals[1]) / 3)  # Richardson in w^2
-        w2 = omega**2 * np.array([1 - rel, 1 + rel])
-        g = self.at_omega(np.sqrt(w2)).real
-        return float(np.mean((omega**2 - w2) * g))
+        if self.system.n == 0:
+            return 0.0
+        tf = self._variant(self.system.split_near(omega, omega))
+        Q, M = tf.system.null_basis(omega, multiplicity)
+        return float((tf.c @ Q) @ np.linalg.solve(M, Q.T @ tf.b))
+
+    def _variant(self, system):
+        """The transfer function evaluated on a split variant (self if None)."""
+        if system is None:
+            return self
+        if system not in self._variants:
+            self._variants[system] = TransferFunction(system.model, self.port.name, system=system)
+        return self._variants[system]
 
     def _scale(self):
         from ..roots.spectrum import reference_frequency

@@ -282,27 +282,31 @@ class LineGroup(Group):
 
     def count(self, w2):
         """J0 of the members as condensed: clamped count + released-block negatives."""
+        return int(np.sum(self.member_counts(w2)))
+
+    def member_counts(self, w2):
+        """J0 of each member (as condensed), an int array in element order."""
         if self.damped:
             raise AnalysisError("Wittrick-Williams counting applies to undamped members only")
-        total = 0
+        total = np.zeros(len(self.elements), int)
         for part in self.parts:
             b, _, zfac, p, _, _ = part
-            z = float(w2) * zfac
+            z = np.broadcast_to(float(w2) * zfac, zfac.shape)
             mode = self._mode(part)
             if mode == "free_end":
-                total += int(np.sum(cantilever.free_end_count(z)))
+                total += cantilever.free_end_count(z)
                 continue
             if mode == "free_rod_end":
-                total += int(np.sum(cantilever.rod_free_end_count(z)))
+                total += cantilever.rod_free_end_count(z)
                 continue
-            total += int(np.sum(kernel_functions(b.kernel, p)[2](z)))
+            total += kernel_functions(b.kernel, p)[2](z)
             if mode == "free_rod":
                 # free-free rod: its frequencies n*pi coincide with the clamped
                 # ones, plus the rigid mode at 0 (below any omega > 0)
-                total += len(zfac) if w2 > 0 else 0
+                total += 1 if w2 > 0 else 0
             elif mode == "numeric":
                 kbb = self._blocks(part, w2)[1]
-                total += int(np.sum(np.linalg.eigvalsh(kbb) < 0))
+                total += np.sum(np.linalg.eigvalsh(kbb) < 0, axis=-1)
         return total
 
     def char(self, w2):

@@ -437,10 +437,9 @@ class Refinement:
 
 
 def _count_in(system, lo, hi):
-    from .spectrum import Spectrum
-    sp = Spectrum.__new__(Spectrum)  # only the sampling (no buckling checks, no floor)
-    sp.system, sp._samples = system, {}
-    return sp.count(hi) - sp.count(lo)
+    from .spectrum import Sampler
+    sample = Sampler(system)  # only the sampling (no buckling checks, no floor)
+    return sample.count(hi) - sample.count(lo)
 
 
 def _events(mp, free, held, tol):

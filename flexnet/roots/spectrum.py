@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from ..assembly import POLE_MARGIN
 from ..errors import AnalysisError
 
 RTOL = 1e-12  # relative width of the final bracket of each root
@@ -38,6 +39,36 @@ class Root:
 class _Split(Exception):
     def __init__(self, sample_omega):
         self.omega = sample_omega
+
+
+class Sampler:
+    """Factorizations of one system, cached by omega (a negative omega
+    means w2 = -omega**2)."""
+
+    def __init__(self, system):
+        self.system = system
+        self.cache = {}
+
+    def __call__(self, omega):
+        s = self.cache.get(omega)
+        if s is None:
+            w2 = omega * omega if omega >= 0 else -omega * omega
+            w2_0 = w2
+            for k in range(12):
+                try:
+                    s = self.system.sample(w2)
+                    break
+                except (ArithmeticError, np.linalg.LinAlgError):
+                    # (numerically) on a member pole or a released block's
+                    # root: a measure-zero point; move off it by a few ulps
+                    w2 = w2_0 * (1 + 4.0**k * 2.2e-16) if w2_0 else 4.0**k * 1e-300
+            else:
+                raise AnalysisError(f"K cannot be factorized near omega = {omega!r}")
+            self.cache[omega] = s
+        return s
+
+    def count(self, omega):
+        return self(omega).count
 
 
 class Spectrum:
@@ -66,7 +97,9 @@ class Spectrum:
         # member's scale and every elastic mode below 1e-6 of it became "rigid".
         lowest = member_scale(system.model, np.min)
         self.floor = 1e-6 * (lowest if lowest > 0 else self.omega_ref)
-        self._samples = {}
+        self._sample = Sampler(system)
+        self._samples = self._sample.cache
+        self._split = {}  # samplers of split variants (System.split_near)
         below = self._sample(-self.floor)
         if below.count > 0:
             # a load at or above buckling is bad input: a SpecError at the load
@@ -81,25 +114,6 @@ class Spectrum:
         self._done = self.floor  # all roots below this are in self.roots
 
     # -- sampling ---------------------------------------------------------
-    def _sample(self, omega):
-        """Sample at omega (negative omega means w2 = -omega**2)."""
-        s = self._samples.get(omega)
-        if s is None:
-            w2 = omega * omega if omega >= 0 else -omega * omega
-            w2_0 = w2
-            for k in range(12):
-                try:
-                    s = self.system.sample(w2)
-                    break
-                except (ArithmeticError, np.linalg.LinAlgError):
-                    # (numerically) on a member pole or a released block's
-                    # root: a measure-zero point; move off it by a few ulps
-                    w2 = w2_0 * (1 + 4.0**k * 2.2e-16) if w2_0 else 4.0**k * 1e-300
-            else:
-                raise AnalysisError(f"K cannot be factorized near omega = {omega!r}")
-            self._samples[omega] = s
-        return s
-
     def count(self, omega):
         """Number of natural frequencies strictly below ``omega``."""
         return self._sample(omega).count
@@ -107,6 +121,28 @@ class Spectrum:
     @property
     def factorizations(self):
         return self.system.factorizations
+
+    def _pole_cuts(self, a, b):
+        """Points cutting (a, b] so that every member pole lies in a piece of
+        relative width ~2 POLE_MARGIN around it (none if (a, b] is such a piece)."""
+        if b - a <= 2.5 * POLE_MARGIN * b:
+            return []
+        poles = self.system.member_poles(a * (1 - POLE_MARGIN), b * (1 + POLE_MARGIN),
+                                         0.25 * POLE_MARGIN)
+        return sorted({c for p in poles for c in (p * (1 - POLE_MARGIN), p * (1 + POLE_MARGIN))
+                       if a < c < b})
+
+    def _sampler_for(self, a, b):
+        """The sampler to refine (a, b] with: the system's own, or, for a
+        narrow bracket next to a member's own frequency, a split variant's."""
+        if b - a > 2.5 * POLE_MARGIN * b:
+            return self._sample  # cut at the poles already (_pole_cuts): none near
+        variant = self.system.split_near(a, b)
+        if variant is None:
+            return self._sample
+        if variant not in self._split:
+            self._split[variant] = Sampler(variant)
+        return self._split[variant]
 
     # -- queries ----------------------------------------------------------
     def first(self, n):
@@ -159,6 +195,13 @@ class Spectrum:
             if k == 0:
                 self._done = b
                 continue
+            cuts = self._pole_cuts(a, b)
+            if cuts:
+                # next to a member pole counts and F are unreliable: isolate
+                # the pole's neighbourhood, refined on a split model
+                pts = [a] + cuts + [b]
+                stack += [(u, v, 0) for u, v in zip(pts, pts[1:])][::-1]
+                continue
             if k > 1 and tries < 4 and b - a > 1e-6 * b:
                 # several roots: bisect to separate them; after a few halvings
                 # that do not split, treat them as one k-fold (repeated) root
@@ -167,8 +210,9 @@ class Spectrum:
                 t = 0 if ja < jc < jb else tries + 1
                 stack += [(c, b, t), (a, c, t)]
                 continue
+            sample = self._sampler_for(a, b)
             try:
-                x, left, right = self._refine(a, b, ja, jb)
+                x, left, right = self._refine(sample, a, b, ja, jb)
             except _Split as split:
                 stack += [(split.omega, b, 0), (a, split.omega, 0)]
                 continue
@@ -176,7 +220,7 @@ class Spectrum:
             if right - left > 2.5 * width:
                 # close the bracket tightly around x so the count certifies it
                 left, right = max(left, x - width), min(right, x + width)
-            jl, jr = self.count(left), self.count(right)
+            jl, jr = sample.count(left), sample.count(right)
             # counts within ~1e-12 of an (exactly) repeated root are at the
             # rounding level and can be non-monotone; the interval's end
             # counts are the certified ones, so clamp to them
@@ -201,9 +245,9 @@ class Spectrum:
             stack += rest
         self._done = hi
 
-    def _refine(self, a, b, ja, jb):
-        """Refine the k = jb - ja roots in (a, b]: (estimate, lo, hi) with
-        count(lo) == ja and count(hi) == jb, or raise _Split.
+    def _refine(self, sample, a, b, ja, jb):
+        """Refine the k = jb - ja roots in (a, b] on ``sample`` (a Sampler):
+        (estimate, lo, hi) with count(lo) == ja and count(hi) == jb, or raise _Split.
 
         Brent's method on g = sign * |F|^(1/k) / prod |x - r|^(m/k), the sign
         from the count and the product over known roots r next to the
@@ -222,7 +266,7 @@ class Spectrum:
         # the first interpolation steps land next to an endpoint and Brent
         # falls back to bisection.  Dividing by exp(ref + slope * (x - a)),
         # fitted through the endpoints, changes neither roots nor signs.
-        la, lb = deflated(a, self._sample(a).logabs), deflated(b, self._sample(b).logabs)
+        la, lb = deflated(a, sample(a).logabs), deflated(b, sample(b).logabs)
         if not (np.isfinite(la) and np.isfinite(lb)):
             ref, slope = 0.0, 0.0
         elif abs(lb - la) > 3.0 * k:
@@ -232,7 +276,7 @@ class Spectrum:
         bracket = [a, b]
 
         def g(x):
-            s = self._sample(x)
+            s = sample(x)
             if ja < s.count < jb:
                 raise _Split(x)
             if s.count <= ja:

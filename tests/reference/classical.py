@@ -29,7 +29,7 @@ from scipy.optimize import brentq
 
 __all__ = [
     "roots_in", "first_roots", "merge_close", "beam_rows", "equilibrated_det", "assemble",
-    "cantilever", "free_free", "pinned_pinned", "clamped_clamped",
+    "cantilever", "free_free", "pinned_pinned", "clamped_clamped", "tip_mass",
     "clamped_pinned", "pinned_free", "string_fixed_fixed_mass",
     "beam_column_pinned", "beam_column_clamped", "beam_column_cantilever",
     "portal_frame", "portal_frame_det",
@@ -184,6 +184,23 @@ def pinned_free(n):
     """Pinned-free (flexible only): y(0)=y''(0)=0, y''(1)=y'''(1)=0 gives
     tan l = tanh l as well; the rigid rotation l = 0 excluded."""
     return clamped_pinned(n)
+
+
+def tip_mass(M, n, clamped=False):
+    """Beam free (or clamped) at x = 0 with a point mass M (in units of the
+    beam's mass) at x = 1: y''(1) = 0 and y'''(1) + M l^4 y(1) = 0 (the end
+    shear is the mass's inertia force).  Flexible roots only.
+
+    Sign check (test_reference_selfcheck): clamped with M = 1 gives the
+    classical 1 + cos l cosh l + M l (cos l sinh l - sin l cosh l) = 0,
+    l_1 = 1.24792."""
+    def f(l):
+        start = (beam_rows(l, 1.0, 0.0, 0), beam_rows(l, 1.0, 0.0, 1)) if clamped else \
+            (beam_rows(l, 1.0, 0.0, 2), beam_rows(l, 1.0, 0.0, 3))
+        end = (beam_rows(l, 1.0, 1.0, 2),
+               beam_rows(l, 1.0, 1.0, 3) + M * l**4 * beam_rows(l, 1.0, 1.0, 0))
+        return equilibrated_det(np.array(start + end))
+    return first_roots(f, n, 0.3, 0.01)
 
 
 # ----------------------------------------------------------------------------
