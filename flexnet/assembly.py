@@ -40,13 +40,20 @@ class Sample:
 
 
 def _dense_inertia(a):
-    """(negatives, sign of det, log|det|) of a real symmetric matrix."""
+    """(negatives, sign of det, log|det|, solve) of a real symmetric matrix;
+    ``solve(B)`` solves a X = B with the same LDL^T."""
     n = a.shape[0]
     if n == 0:
-        return 0, 1.0, 0.0
+        return 0, 1.0, 0.0, None
     lu, piv, info = lapack.dsytrf(a, lower=1)
     if info < 0:
         raise ValueError("dsytrf failed")
+
+    def solve(b):
+        x, info = lapack.dsytrs(lu, piv, b, lower=1)
+        if info != 0:
+            raise np.linalg.LinAlgError("dsytrs failed")
+        return x
     neg, sign, logabs = 0, 1.0, 0.0
     k = 0
     while k < n:
@@ -66,13 +73,13 @@ def _dense_inertia(a):
             sign *= np.sign(det)
             logabs += np.log(abs(det)) if det != 0 else -np.inf
             k += 2
-    return int(neg), float(sign), float(logabs)
+    return int(neg), float(sign), float(logabs), solve
 
 
 def _sparse_inertia(a):
     n = a.shape[0]
     if n == 0:
-        return 0, 1.0, 0.0
+        return 0, 1.0, 0.0, None
     lu = spla.splu(sp.csc_matrix(a), permc_spec="NATURAL", diag_pivot_thresh=0.0,
                    options={"SymmetricMode": True})
     if not (np.array_equal(lu.perm_r, lu.perm_c) or np.array_equal(lu.perm_r, np.arange(n))):
@@ -81,7 +88,7 @@ def _sparse_inertia(a):
     neg = int(np.sum(d < 0))
     sign = float(np.prod(np.sign(d)))
     logabs = float(np.sum(np.log(np.abs(d))))
-    return neg, sign, logabs
+    return neg, sign, logabs, lu.solve
 
 
 class _Scatter:
@@ -261,6 +268,12 @@ class System:
     # -- factorization ----------------------------------------------------
     def sample(self, w2: float) -> Sample:
         """Factorize K at real ``w2``: Wittrick-Williams count and det F."""
+        return self.factor(w2)[0]
+
+    def factor(self, w2: float):
+        """``(Sample, K, solve)`` at real ``w2``: the sample, the matrix and a
+        solver ``solve(B) = K^-1 B`` from the same factorization (None if the
+        system has no DOFs)."""
         if self.damped:
             from .errors import AnalysisError
             raise AnalysisError("Wittrick-Williams counting applies to undamped models only "
@@ -275,15 +288,15 @@ class System:
             raise ArithmeticError("K is not finite here (a member pole)")
         if self.dense:
             k = 0.5 * (k + k.T)
-            neg, sign, logabs = _dense_inertia(k)
+            neg, sign, logabs, solve = _dense_inertia(k)
         else:
-            neg, sign, logabs = _sparse_inertia(k)  # exactly symmetric by construction
+            neg, sign, logabs, solve = _sparse_inertia(k)  # exactly symmetric by construction
         count = neg
         count += sum(g.count(w2) for g in self.model.groups)
         phase, la = self.member_characteristic(w2)
         sign *= float(np.real(phase))
         logabs += la
-        return Sample(w2, int(count), float(sign), float(logabs))
+        return Sample(w2, int(count), float(sign), float(logabs)), k, solve
 
     def member_characteristic(self, w2):
         """Product of the members' clamped characteristic functions at ``w2``:

@@ -18,8 +18,12 @@ from scipy.optimize import brentq
 
 from ..assembly import POLE_MARGIN
 from ..errors import AnalysisError
+from .linearised import pencil_estimates
 
 RTOL = 1e-12  # relative width of the final bracket of each root
+NEWTON_STEPS = 8  # linearisation steps before Brent takes over
+NEWTON_CLOSE = 1e-7  # a step this small (relative) leaves an error ~1e-14
+NOISE_OK = 10.0  # estimates are trusted to this many times their rounding floor
 
 
 @dataclass(frozen=True)
@@ -51,21 +55,24 @@ class Sampler:
 
     def __call__(self, omega):
         s = self.cache.get(omega)
-        if s is None:
-            w2 = omega * omega if omega >= 0 else -omega * omega
-            w2_0 = w2
-            for k in range(12):
-                try:
-                    s = self.system.sample(w2)
-                    break
-                except (ArithmeticError, np.linalg.LinAlgError):
-                    # (numerically) on a member pole or a released block's
-                    # root: a measure-zero point; move off it by a few ulps
-                    w2 = w2_0 * (1 + 4.0**k * 2.2e-16) if w2_0 else 4.0**k * 1e-300
-            else:
-                raise AnalysisError(f"K cannot be factorized near omega = {omega!r}")
-            self.cache[omega] = s
-        return s
+        return s if s is not None else self.factor(omega)[0]
+
+    def factor(self, omega):
+        """``(Sample, K, solve)`` at omega (see System.factor); cached sample."""
+        w2 = omega * omega if omega >= 0 else -omega * omega
+        w2_0 = w2
+        for k in range(12):
+            try:
+                out = self.system.factor(w2)
+                break
+            except (ArithmeticError, np.linalg.LinAlgError):
+                # (numerically) on a member pole or a released block's
+                # root: a measure-zero point; move off it by a few ulps
+                w2 = w2_0 * (1 + 4.0**k * 2.2e-16) if w2_0 else 4.0**k * 1e-300
+        else:
+            raise AnalysisError(f"K cannot be factorized near omega = {omega!r}")
+        self.cache[omega] = out[0]
+        return out
 
     def count(self, omega):
         return self(omega).count
@@ -100,6 +107,7 @@ class Spectrum:
         self._sample = Sampler(system)
         self._samples = self._sample.cache
         self._split = {}  # samplers of split variants (System.split_near)
+        self._guesses = []  # estimates of a split cluster's roots (see _newton)
         below = self._sample(-self.floor)
         if below.count > 0:
             # a load at or above buckling is bad input: a SpecError at the load
@@ -212,7 +220,7 @@ class Spectrum:
                 continue
             sample = self._sampler_for(a, b)
             try:
-                x, left, right = self._refine(sample, a, b, ja, jb)
+                x, left, right = self._newton(sample, a, b, ja, jb)
             except _Split as split:
                 stack += [(split.omega, b, 0), (a, split.omega, 0)]
                 continue
@@ -244,6 +252,68 @@ class Spectrum:
             self._done = right
             stack += rest
         self._done = hi
+
+    def _newton(self, sample, a, b, ja, jb):
+        """Refine the k = jb - ja roots in (a, b] by the pencil estimates of
+        a local linearisation (:mod:`flexnet.roots.linearised`), each shift a
+        factorization that also counts: (estimate, lo, hi) as for
+        :meth:`_refine` (which takes over, in the bracket narrowed so far,
+        without DOFs or convergence), or raise _Split at a count between roots.
+
+        Converges quadratically: a simple root costs ~3 factorizations from
+        the bracket's midpoint plus the two closing counts; a cluster of
+        nearly repeated roots is split at once between its estimates, and
+        each part starts from its estimate (kept in ``self._guesses``).
+        Where the estimates' rounding floor is above the 1e-12 bracket (low
+        modes of stiff structures), Brent on F finishes from a bracket of
+        a few times that floor.
+        """
+        if sample.system.n == 0:
+            return self._refine(sample, a, b, ja, jb)
+        k = jb - ja
+        lo, hi = a, b
+        mine = [g for g in self._guesses if a < g[0] < b]
+        self._guesses = [g for g in self._guesses if g not in mine]
+        if k == 1 and len(mine) == 1 and mine[0][1] <= NOISE_OK * self.rtol:
+            return mine[0][0], lo, hi  # an estimate to ~gap^2: the counts certify it
+        sigma = float(np.mean([g[0] for g in mine])) if len(mine) >= k else 0.5 * (a + b)
+        X = None
+        for _ in range(NEWTON_STEPS):
+            s, K, solve = sample.factor(sigma)
+            if ja < s.count < jb:
+                raise _Split(sigma)
+            if s.count <= ja:
+                lo = max(lo, sigma)
+            else:
+                hi = min(hi, sigma)
+            est, X, noise = pencil_estimates(sample.system, sigma, K, solve, k, X)
+            est = sorted([e for e in est if lo < e < hi][:k])
+            if len(est) < k:
+                sigma = 0.5 * (lo + hi)  # the linearisation is not there yet
+                continue
+            x = float(np.mean(est))
+            floor = max(NEWTON_CLOSE, NOISE_OK * noise) * x
+            if k > 1 and est[-1] - est[0] > max(4 * self.rtol, NOISE_OK * noise) * x:
+                # separate estimates: a count between two of them splits the cluster
+                i = int(np.argmax(np.diff(est)))
+                c = 0.5 * (est[i] + est[i + 1])
+                jc = sample.count(c)
+                if ja < jc < jb:
+                    self._guesses += [(e, noise) for e in est]
+                    raise _Split(c)
+                lo, hi = (max(lo, c), hi) if jc <= ja else (lo, min(hi, c))
+            elif abs(x - sigma) <= floor:
+                if noise <= NOISE_OK * self.rtol:
+                    return x, lo, hi  # error ~ step^2: the counts certify it
+                # at the estimates' floor, above the counts' resolution: Brent
+                # on F in a bracket of a few floors (if the counts confirm it)
+                tau = 4 * max(abs(x - sigma), NOISE_OK * noise * x)
+                left, right = max(lo, x - tau), min(hi, x + tau)
+                if sample.count(left) == ja and sample.count(right) == jb:
+                    lo, hi = left, right
+                break
+            sigma = x if lo < x < hi else 0.5 * (lo + hi)
+        return self._refine(sample, lo, hi, ja, jb)
 
     def _refine(self, sample, a, b, ja, jb):
         """Refine the k = jb - ja roots in (a, b] on ``sample`` (a Sampler):
