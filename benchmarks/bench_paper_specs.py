@@ -49,12 +49,12 @@ def main():
     for name, port in CASES:
         best, res = min((run(name, port, args.count) for _ in range(args.repeat)),
                         key=lambda x: x[0])
-        original = spectrum.Spectrum._refine
-        spectrum.Spectrum._refine = bisection_only
+        original = spectrum.Spectrum._newton
+        spectrum.Spectrum._newton = bisection_only  # the refinement's entry point
         try:
             _, peer = run(name, port, args.count)
         finally:
-            spectrum.Spectrum._refine = original
+            spectrum.Spectrum._newton = original
         print(f"{name:<26}{res.port:<7}{res.factorizations:>7}{res.factorizations_per_root:>10.2f}"
               f"{best:>9.3f}{peer.factorizations:>14}{peer.factorizations / res.factorizations:>7.2f}")
 

@@ -6,9 +6,10 @@
 skips that case.)
 
 PyDynSM is not a flexnet dependency; the script prints one line and exits 0
-when it cannot be imported.  The peers' venv (from the repository root)::
+when it cannot be imported.  The peers' venv (from the repository root; Python
+>= 3.12 for openseespy 3.8, see bench_opensees.py)::
 
-    python3 -m venv .venv-bench
+    python3.12 -m venv .venv-bench
     .venv-bench/bin/pip install -e ".[bench]"    # pydynsm 0.2.6, openseespy 3.8
 
 What is compared.  PyDynSM 0.2.6 assembles the exact (transcendental) dynamic
