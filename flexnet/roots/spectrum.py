@@ -277,10 +277,12 @@ class Spectrum:
         if k == 1 and len(mine) == 1 and mine[0][1] <= NOISE_OK * self.rtol:
             return mine[0][0], lo, hi  # an estimate to ~gap^2: the counts certify it
         sigma = float(np.mean([g[0] for g in mine])) if len(mine) >= k else 0.5 * (a + b)
-        X = None
+        X, est, last = None, [], np.inf
         for _ in range(NEWTON_STEPS):
             s, K, solve = sample.factor(sigma)
             if ja < s.count < jb:
+                # the shift fell inside the cluster: its estimates start the parts
+                self._guesses += [(e, np.inf) for e in est if a < e < b]
                 raise _Split(sigma)
             if s.count <= ja:
                 lo = max(lo, sigma)
@@ -292,9 +294,10 @@ class Spectrum:
                 sigma = 0.5 * (lo + hi)  # the linearisation is not there yet
                 continue
             x = float(np.mean(est))
-            floor = max(NEWTON_CLOSE, NOISE_OK * noise) * x
-            if k > 1 and est[-1] - est[0] > max(4 * self.rtol, NOISE_OK * noise) * x:
-                # separate estimates: a count between two of them splits the cluster
+            step = abs(x - sigma)
+            if k > 1 and est[-1] - est[0] > 4 * self.rtol * x:
+                # separate estimates: a count between two of them may split the
+                # cluster (worth one count even below the estimates' floor)
                 i = int(np.argmax(np.diff(est)))
                 c = 0.5 * (est[i] + est[i + 1])
                 jc = sample.count(c)
@@ -302,18 +305,28 @@ class Spectrum:
                     self._guesses += [(e, noise) for e in est]
                     raise _Split(c)
                 lo, hi = (max(lo, c), hi) if jc <= ja else (lo, min(hi, c))
-            elif abs(x - sigma) <= floor:
-                if noise <= NOISE_OK * self.rtol:
-                    return x, lo, hi  # error ~ step^2: the counts certify it
-                # at the estimates' floor, above the counts' resolution: Brent
-                # on F in a bracket of a few floors (if the counts confirm it)
-                tau = 4 * max(abs(x - sigma), NOISE_OK * noise * x)
+                if not step <= NEWTON_CLOSE * x:
+                    last = step
+                    sigma = x if lo < x < hi else 0.5 * (lo + hi)
+                    continue
+            if step <= NEWTON_CLOSE * x and noise <= NOISE_OK * self.rtol:
+                return x, lo, hi  # error ~ step^2: the counts certify it
+            elif step <= NEWTON_CLOSE * x or (step >= 0.5 * last and step <= 1e-4 * x):
+                # the steps no longer shrink: the estimates sit at their
+                # rounding floor, above the counts' resolution (low modes of a
+                # stiff lattice); Brent on F in a bracket of a few steps
+                tau = 4 * max(step, self.rtol * x)
                 left, right = max(lo, x - tau), min(hi, x + tau)
                 if sample.count(left) == ja and sample.count(right) == jb:
                     lo, hi = left, right
                 break
+            last = step
             sigma = x if lo < x < hi else 0.5 * (lo + hi)
-        return self._refine(sample, lo, hi, ja, jb)
+        try:
+            return self._refine(sample, lo, hi, ja, jb)
+        except _Split:
+            self._guesses += [(e, np.inf) for e in est if a < e < b]
+            raise
 
     def _refine(self, sample, a, b, ja, jb):
         """Refine the k = jb - ja roots in (a, b] on ``sample`` (a Sampler):
