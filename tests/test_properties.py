@@ -99,7 +99,7 @@ def model_of(f, **kw):
     return flexnet.Model(flexnet.read_spec_text(to_yaml(f, **kw), "random.yaml").resolve())
 
 
-def fe_w2(f, n_el=40):
+def fe_w2(f, n_el=64):
     sup = {n: ((0, 1, 2) if w == "clamped" else (0, 1)) for n, w in f["supports"].items()}
     K, M = frame_matrices(f["nodes"], f["members"], sup, f["springs"], f["masses"], n_el=n_el)
     return eigenvalues(K, M)
@@ -118,7 +118,8 @@ def test_count_equals_finite_element_count(f):
     w2 = fe_w2(f)
     exact = flat(roots)
     # FE frequencies converge from above (the linear axial elements slowest:
-    # about (n pi h)^2 / 24 relative for the n-th axial mode)
+    # about (n pi h)^2 / 24 relative for the n-th axial mode: 64 elements per
+    # member keep the 6th below 3.6e-3)
     fe = np.sqrt(np.clip(w2[:len(exact)], 0, None))
     scale = max(exact.max(), 1e-300)
     assert np.all(fe >= exact - 1e-7 * scale)

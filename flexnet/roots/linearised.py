@@ -40,7 +40,7 @@ def pencil_estimates(system, omega, K, solve, k, X=None):
     -------
     (estimates, X, noise)
         Up to k + 2 omegas, nearest the shift first (fewer where
-        w2 + mu < 0 or the pencil is singular), the basis to warm-start the
+        w2 + mu < 0; None where the pencil is singular), the basis to warm-start the
         next call, and the estimates' rounding floor relative to omega:
         eps max|K| / (max|M| omega^2).  A stiff structure's low modes (a
         slender lattice: axial stiffness against bending frequencies) have a
@@ -68,7 +68,7 @@ def pencil_estimates(system, omega, K, solve, k, X=None):
     try:
         nu = la.eigh(0.5 * (T + T.T), 0.5 * (G + G.T), eigvals_only=True)
     except (np.linalg.LinAlgError, ValueError):
-        return [], X, noise  # M singular on the basis: no estimate
+        return None, X, noise  # M singular on the basis (massless directions): no estimates
     nu = nu[nu != 0]
     w2 = omega * omega + 1.0 / nu[np.argsort(-np.abs(nu))]
     return [float(np.sqrt(v)) for v in w2 if v > 0], X, noise

@@ -289,6 +289,9 @@ class Spectrum:
             else:
                 hi = min(hi, sigma)
             est, X, noise = pencil_estimates(sample.system, sigma, K, solve, k, X)
+            if est is None:
+                est = []
+                break  # no linearisation to use (massless directions): Brent
             est = sorted([e for e in est if lo < e < hi][:k])
             if len(est) < k:
                 sigma = 0.5 * (lo + hi)  # the linearisation is not there yet
