@@ -154,7 +154,8 @@ def pole_zero(model, port=None, count=10, participation=None, precision="double"
     # extend until count + 1 poles and zeros lie below the cut, so that the
     # last reported entry is not disturbed by a partner just above it
     nat = free.first(count + 1)
-    omega_max = max(nat[-1].omega, free.omega_ref) if nat else free.omega_ref
+    # (not beyond: the reference frequency of a stiff frame is ~100 modes up)
+    omega_max = nat[-1].omega if nat and nat[-1].omega > 0 else free.omega_ref
     high_notes = []
     for _ in range(12):
         f = free.up_to(omega_max)
