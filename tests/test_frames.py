@@ -71,6 +71,17 @@ def test_nine_storey_frame_spec_matches_fe():
     assert np.all(fine >= w * (1 - 1e-10))
 
 
+def test_nine_storey_frame_port_analysis_stays_in_its_band():
+    # the frame's reference frequency (axial, sqrt(K_ii / M_ii)) lies ~200 modes
+    # up; the pole-zero search must stop at the band the count asks for
+    model = flexnet.load(ROOT / "specs" / "frame_9x10.yaml")
+    res = flexnet.analyze(model, "tip", count=5)
+    assert len(res.poles) == 5 and len(res.zeros) == 5
+    assert res.roots_found <= 10 * (5 + 1)  # was 431 when the search ran to omega_ref
+    w = omegas(Spectrum(model.system()).first(5))
+    np.testing.assert_allclose([m.omega for m in res.natural_frequencies][:5], w, rtol=1e-12)
+
+
 LATTICE = structures.to_yaml(structures.lattice_boom(3))
 
 
