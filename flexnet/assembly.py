@@ -322,6 +322,16 @@ class System:
         Next to a pole of K the factorization loses ~ eps / distance (the
         determinant, the inertia, solves); on the variant the same structure
         frequency is an ordinary zero of an analytic matrix.
+
+        Parameters
+        ----------
+        lo, hi : float
+            The frequency window (rad/s), widened by POLE_MARGIN each side.
+
+        Returns
+        -------
+        System or None
+            The variant (cached; free or held like this system), or None.
         """
         lo, hi = lo * (1 - POLE_MARGIN), hi * (1 + POLE_MARGIN)
         names = frozenset(self.members_with_poles(lo, hi))

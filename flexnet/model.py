@@ -384,6 +384,19 @@ class Model:
         within rounding of) a member's clamped frequency, K(omega) has a pole
         and a zero in one place and its factorization loses half the digits;
         on the split model the same frequency is an ordinary zero.
+
+        Parameters
+        ----------
+        members : iterable of str
+            Names of line members (beam, string, beam_column) to cut.
+        fraction : float
+            Where along each member (from its start node) the cut lies.
+
+        Returns
+        -------
+        Model
+            Pieces ``<name>#a`` and ``<name>#b``; end releases go with their
+            ends; loss factors and the damping level are kept.
         """
         members = set(members)
         nodes, node_pos, elements = dict(self.spec.nodes), dict(self.spec.node_pos), []
