@@ -2,7 +2,6 @@
 import numpy as np
 import pytest
 
-import flexnet
 from flexnet.roots.spectrum import Spectrum
 from helpers import model_from, omegas, scan_count
 

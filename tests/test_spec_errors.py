@@ -1,5 +1,4 @@
 """Every class of spec error: a SpecError at file:line:col with a message that says what."""
-import textwrap
 
 import pytest
 
