@@ -180,13 +180,8 @@ class DampedPoleZero:
         import matplotlib.pyplot as plt  # optional dependency, imported lazily
         if ax is None:
             _, ax = plt.subplots()
-        p = np.array([r.s for r in self.poles], dtype=complex)
-        z = np.array([r.s for r in self.zeros], dtype=complex)
-        ax.plot(p.real, p.imag, "x", ms=8, mew=1.5, color="k", label="poles")
-        ax.plot(z.real, z.imag, "o", ms=7, mfc="none", color="k", label="zeros")
-        ax.axvline(0.0, color="0.7", lw=0.6)
-        ax.set_xlabel("Re s")
-        ax.set_ylabel("Im s")
+        from ..plot.polezero import s_plane_markers
+        s_plane_markers(ax, [r.s for r in self.poles], [r.s for r in self.zeros])
         ax.set_title(f"damped poles and zeros, port '{self.port}'")
         ax.legend(loc="best")
         return ax

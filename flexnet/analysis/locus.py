@@ -289,13 +289,8 @@ class RootLocus:
         for v in self.branches().values():
             pts = np.array([np.nan if r is None else r for r in v], dtype=complex)
             ax.plot(pts.real, pts.imag, "-", lw=1.2)
-        p = np.array(self.open_loop_poles, dtype=complex)
-        z = np.array(self.open_loop_zeros, dtype=complex)
-        ax.plot(p.real, p.imag, "x", ms=8, mew=1.5, color="k", label="open-loop poles")
-        ax.plot(z.real, z.imag, "o", ms=7, mfc="none", color="k", label="open-loop zeros")
-        ax.axvline(0.0, color="0.7", lw=0.6)
-        ax.set_xlabel("Re s")
-        ax.set_ylabel("Im s")
+        from ..plot.polezero import s_plane_markers
+        s_plane_markers(ax, self.open_loop_poles, self.open_loop_zeros, "open-loop ")
         ax.set_title(f"root locus, port '{self.port}': {self.feedback.describe()}")
         return ax
 

@@ -39,3 +39,15 @@ def pole_zero_plot(result, ax=None):
     ax.set_title(f"port '{result.port}'")
     ax.legend(loc="lower right", fontsize=8)
     return ax
+
+
+def s_plane_markers(ax, poles, zeros, what=""):
+    """Complex poles (x) and zeros (o) in the s-plane, with the imaginary axis
+    and axis labels; ``what`` prefixes the legend entries ("open-loop ")."""
+    p = np.asarray(poles, dtype=complex)
+    z = np.asarray(zeros, dtype=complex)
+    ax.plot(p.real, p.imag, "x", ms=8, mew=1.5, color="k", label=f"{what}poles")
+    ax.plot(z.real, z.imag, "o", ms=7, mfc="none", color="k", label=f"{what}zeros")
+    ax.axvline(0.0, color="0.7", lw=0.6)
+    ax.set_xlabel("Re s")
+    ax.set_ylabel("Im s")

@@ -62,8 +62,8 @@ def pencil_estimates(system, omega, K, solve, k, X=None):
     MX = M @ X
     T = MX.T @ solve(MX)
     G = X.T @ MX
-    kmax = np.abs(K.data if hasattr(K, "data") and not isinstance(K, np.ndarray) else K).max()
-    mmax = np.abs(M.data if hasattr(M, "data") and not isinstance(M, np.ndarray) else M).max()
+    kmax = abs(K).max()  # dense arrays and sparse matrices alike
+    mmax = abs(M).max()
     noise = EPS * kmax / (mmax * omega * omega) if mmax > 0 else np.inf
     try:
         nu = la.eigh(0.5 * (T + T.T), 0.5 * (G + G.T), eigvals_only=True)

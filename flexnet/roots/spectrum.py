@@ -105,7 +105,6 @@ class Spectrum:
         lowest = member_scale(system.model, np.min)
         self.floor = 1e-6 * (lowest if lowest > 0 else self.omega_ref)
         self._sample = Sampler(system)
-        self._samples = self._sample.cache
         self._split = {}  # samplers of split variants (System.split_near)
         self._guesses = []  # estimates of a split cluster's roots (see _newton)
         below = self._sample(-self.floor)
@@ -190,7 +189,7 @@ class Spectrum:
         if hi <= self._done:
             return
         have = sum(r.multiplicity for r in self.roots)
-        inside = sorted(w for w in self._samples if self._done < w < hi)
+        inside = sorted(w for w in self._sample.cache if self._done < w < hi)
         points = [self._done] + inside + [hi]
         # a stack whose top is the leftmost interval: roots come out in order
         stack = [(a, b, 0) for a, b in zip(points, points[1:])][::-1]
